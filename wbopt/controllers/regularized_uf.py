@@ -84,6 +84,11 @@ class RegularizedUF:
     def task_names(self) -> list[str]:
         return [t.name for t in self.tasks]
 
+    @property
+    def priority_names(self) -> list[str]:
+        """One soft priority α_i per task (Eq. 3.9), in task order."""
+        return self.task_names
+
     def torque(self, q: np.ndarray, v: np.ndarray, t: float, alpha: np.ndarray) -> np.ndarray:
         """Eq. 3.9 plus compensation: τ = F − k_v M q̇ + Σ α_i u_i (compiled combination)."""
         robot = self.robot

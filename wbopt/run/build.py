@@ -44,8 +44,9 @@ def build_experiment(cfg: DictConfig) -> Experiment:
     tasks = [_make(node, f"tasks.{name}", robot=robot, name=name) for name, node in cfg.tasks.items()]
     controller = _make(cfg.controller, "controller", robot=robot, tasks=tasks)
     sim = cfg.sim
-    parametrization = _make(cfg.parametrization, "parametrization", n_tasks=len(tasks),
-                            duration=sim.duration, task_names=[t.name for t in tasks])
+    names = controller.priority_names  # one α(t) per name: a task (UF) or a task pair (GHC)
+    parametrization = _make(cfg.parametrization, "parametrization", n_tasks=len(names),
+                            duration=sim.duration, task_names=names)
     rollout = Rollout(robot, OmegaConf.to_container(sim.q0_deg), dt=sim.dt, duration=sim.duration,
                       integrator=sim.integrator, max_velocity=sim.max_velocity)
     fitness = _make(cfg.fitness, "fitness", robot=robot)

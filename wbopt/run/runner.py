@@ -156,7 +156,7 @@ def trajectory_table(problem, x) -> pd.DataFrame:
     tr = problem.simulate(x)
     robot = problem.rollout.robot
     cols = {"t": tr.t}
-    cols.update({f"alpha_{n}": tr.alpha[:, i] for i, n in enumerate(problem.controller.task_names)})
+    cols.update({f"alpha_{n}": tr.alpha[:, i] for i, n in enumerate(problem.controller.priority_names)})
     cols.update({f"q_{j}_deg": np.degrees(tr.q[:, i]) for i, j in enumerate(robot.joint_names)})
     cols.update({f"tau_{j}": tr.tau[:, i] for i, j in enumerate(robot.joint_names)})
     cols["goal_distance_m"] = np.linalg.norm(tr.points[:, 0] - problem.fitness.goal, axis=1)
