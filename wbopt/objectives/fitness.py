@@ -1,4 +1,4 @@
-"""The thesis' Jaco reaching fitness (§4.1.1), φ ∈ [−1, 0]."""
+"""The thesis' reaching fitnesses (§4.1.1, §4.1.4), φ ∈ [−1, 0]."""
 
 from __future__ import annotations
 
@@ -8,15 +8,19 @@ from wbopt.errors import ConfigError
 from wbopt.sim.rollout import WatchPoint
 
 
+EFFORTS = ("sum_squares", "max_abs")
+
+
 class ReachingFitness:
-    """φ = −½ (min(1, Σ_t ‖p_t − p*‖ / ε_max) + min(1, Σ_t ‖u_t‖² / u_max)).
+    """φ = −½ (min(1, Σ_t ‖p_t − p*‖ / ε_max) + min(1, U / u_max)).
 
     Sums run over control steps; p_t is the position (m) of `frame`, u_t the commanded
-    torque (N m). Each term is capped at 1 (as the thesis' framework does), so φ ∈ [−1, 0].
-    A rollout that did not finish scores φ = −1.
+    torque (N m). U is Σ_t ‖u_t‖² (N²m², `effort: sum_squares`, §4.1.1) or max_t ‖u_t‖_∞
+    (N m, `effort: max_abs`, §4.1.4). Each term is capped at 1 (as the thesis' framework
+    does), so φ ∈ [−1, 0]. A rollout that did not finish scores φ = −1.
     """
 
-    def __init__(self, robot, frame: str, goal, eps_max: float, u_max: float):
+    def __init__(self, robot, frame: str, goal, eps_max: float, u_max: float, effort: str = "sum_squares"):
         robot.frame_id(frame, key="fitness.frame")
         g = np.asarray(goal, dtype=float).reshape(-1)
         if g.size != 3:
@@ -25,12 +29,16 @@ class ReachingFitness:
             raise ConfigError("fitness.eps_max", eps_max, "must be > 0")
         if not u_max > 0:
             raise ConfigError("fitness.u_max", u_max, "must be > 0")
-        self.goal, self.eps_max, self.u_max = g, float(eps_max), float(u_max)
+        if effort not in EFFORTS:
+            raise ConfigError("fitness.effort", effort, f"expected one of {list(EFFORTS)}")
+        self.goal, self.eps_max, self.u_max, self.effort = g, float(eps_max), float(u_max), effort
         self.points = [WatchPoint(frame)]
 
     def terms(self, traj, points: np.ndarray) -> tuple[float, float]:
-        """(tracking error Σ‖p − p*‖ in m·steps, effort Σ‖u‖² in N²m²)."""
+        """(tracking error Σ‖p − p*‖ in m·steps, effort U: Σ‖u‖² in N²m² or max ‖u‖_∞ in N m)."""
         err = float(np.sum(np.linalg.norm(points[:, 0] - self.goal, axis=1)))
+        if self.effort == "max_abs":
+            return err, float(np.max(np.abs(traj.tau))) if traj.tau.size else 0.0
         return err, float(np.sum(traj.tau ** 2))
 
     def value(self, traj, points: np.ndarray) -> float:

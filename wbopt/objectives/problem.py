@@ -30,9 +30,10 @@ class RolloutProblem:
     """π ↦ rollout of the soft-priority controller ↦ (φ, g)."""
 
     def __init__(self, controller, parametrization, rollout, fitness, constraints):
-        if parametrization.n_tasks != len(controller.tasks):
+        wanted = len(controller.priority_names)
+        if parametrization.n_tasks != wanted:
             raise ConfigError("parametrization.n_tasks", parametrization.n_tasks,
-                              f"controller has {len(controller.tasks)} tasks")
+                              f"controller takes {wanted} priorities {controller.priority_names}")
         self.controller, self.parametrization = controller, parametrization
         self.rollout, self.fitness, self.constraints = rollout, fitness, constraints
         self.watch = list(fitness.points) + constraints.watch

@@ -62,7 +62,8 @@ def load_urdf_robot(
     effort_limits: list | None = None,
     velocity_limits_deg: list | None = None,
 ) -> RobotModel:
-    """Load a fixed-base robot from a URDF installed by `distribution`.
+    """Load a fixed-base robot from a URDF installed by `distribution`
+    ("wbopt": a URDF shipped in wbopt/robots, e.g. "urdf/lwr4p.urdf").
 
     Limits come from the URDF; `position_limits_deg` ([[lo, hi], ...], degrees),
     `effort_limits` (N m) and `velocity_limits_deg` (deg/s) override them.
