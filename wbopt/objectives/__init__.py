@@ -1,8 +1,9 @@
 """Fitness and named constraints g_j ≤ 0 of a rollout, and the black-box problem they make."""
 
-from wbopt.objectives.constraints import ConstraintSet, JointPositionLimits, ObstacleDistance, TorqueLimits
+from wbopt.objectives.constraints import (ConstraintSet, JointPositionLimits, JointVelocityLimits, ObstacleDistance,
+                                          TorqueLimits)
 from wbopt.objectives.fitness import ReachingFitness
 from wbopt.objectives.problem import Evaluation, RolloutProblem
 
-__all__ = ["ConstraintSet", "Evaluation", "JointPositionLimits", "ObstacleDistance", "ReachingFitness",
-           "RolloutProblem", "TorqueLimits"]
+__all__ = ["ConstraintSet", "Evaluation", "JointPositionLimits", "JointVelocityLimits", "ObstacleDistance",
+           "ReachingFitness", "RolloutProblem", "TorqueLimits"]

@@ -43,6 +43,25 @@ class TorqueLimits:
         return np.column_stack([lo, hi]).reshape(-1)
 
 
+class JointVelocityLimits:
+    """Two per joint: max_t (−q̇_max − q̇_t) and max_t (q̇_t − q̇_max), rad/s."""
+
+    points: tuple = ()
+
+    def __init__(self, robot, scale: float = 1.0):
+        if not (np.isfinite(scale) and scale > 0):
+            raise ConfigError("constraints.velocity_limits.scale", scale, "must be finite and > 0")
+        self.velocity = robot.velocity * float(scale)
+        self.names = [f"{j}_{side}" for j in robot.joint_names for side in ("vmin", "vmax")]
+
+    def values(self, traj) -> np.ndarray:
+        if len(traj.v) == 0:
+            return np.zeros(len(self.names))
+        lo = np.max(-self.velocity - traj.v, axis=0)
+        hi = np.max(traj.v - self.velocity, axis=0)
+        return np.column_stack([lo, hi]).reshape(-1)
+
+
 class ObstacleDistance:
     """One per check point: d_min − min_t distance(point_t, obstacle), m."""
 

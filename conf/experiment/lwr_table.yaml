@@ -1,0 +1,20 @@
+# @package _global_
+# Thesis §4.1.4: learned soft priorities under the UF against the GHC on the KUKA LWR;
+# run with controller=uf or controller=ghc (2 priorities each, × 5 RBFs = 10 parameters).
+# CMA-ES from random parameters, exploration 0.1, 80 generations of pycma's default 10.
+defaults:
+  - override /robot: lwr
+  - override /scene: lwr_table
+  - override /tasks: lwr_table
+  - override /fitness: lwr_table
+  - override /constraints: lwr_table
+  - override /optimizer: cmaes
+experiment_name: lwr_table
+budget: 800
+baseline: null
+sim:
+  dt: 0.01
+  duration: 5.0
+  q0_deg: [0, 90, 0, -90, 0, 90, 0]
+# A collision is infeasible: death-penalty cmaes ranks it last, as the thesis' φ = -1 does,
+# and the analysis scores a run whose best collides φ = -1.
