@@ -6,6 +6,10 @@ m1: distance of the best solution to x*; m2: summed violation Σ max(0, g) of th
 m3: settling time, the evaluations after which the best feasible f stays within ±2.5 %
 of its final value; m4: the best feasible f. Each as median and IQR over seeds. Writes
 study_381.csv and study_381.png (median and IQR of f_best − f* against evaluations).
+
+Robot benchmarks (rb1, rb2: no known optimum) get Fig. 3.17's bottom row instead: m2, m3
+(on the best feasible fitness φ) and m4 = the best feasible φ (maximized); their curves
+are the best feasible φ against evaluations.
 """
 
 from __future__ import annotations
@@ -23,6 +27,9 @@ sys.path.insert(0, str(Path(__file__).resolve().parent))  # run as a script
 from common import markdown_section, quartiles, save_csv, save_figure  # noqa: E402
 
 
+ROBOT_BENCHMARKS = ("rb1", "rb2")
+
+
 def settling_time(best_f: np.ndarray, tol: float = 0.025) -> int:
     """Evaluations after which best_f stays within ±tol·|final| of its final value."""
     final = best_f[-1]
@@ -37,18 +44,20 @@ def load(root: Path) -> tuple[pd.DataFrame, dict]:
         if json.loads(status_path.read_text()).get("status") != "done":
             continue
         best = json.loads((folder / "best.json").read_text())
-        if "f_star" not in best:
-            continue  # not an analytic problem
         ev = pd.read_parquet(folder / "evaluations.parquet")
-        best_f = -ev["best_fitness"].to_numpy()  # fitness = −f
         exp, method = ev["experiment"].iloc[0], ev["method"].iloc[0]
+        analytic = "f_star" in best
+        if not analytic and exp not in ROBOT_BENCHMARKS:
+            continue
+        best_f = -ev["best_fitness"].to_numpy() if analytic else ev["best_fitness"].to_numpy()  # fitness = −f
         viol = float(sum(max(0.0, g) for g in best["constraints"].values()))
+        m4 = best["f"] if analytic else best["fitness"]
         rows.append({"problem": exp, "method": method, "seed": int(ev["seed"].iloc[0]),
-                     "m1": best["distance_to_x_star"], "m2": viol,
+                     "m1": best["distance_to_x_star"] if analytic else np.nan, "m2": viol,
                      "m3": settling_time(best_f) if np.isfinite(best_f[-1]) else np.nan,
-                     "m4": best["f"] if best["feasible"] else np.nan, "f_star": best["f_star"],
+                     "m4": m4 if best["feasible"] else np.nan, "f_star": best["f_star"] if analytic else np.nan,
                      "feasible": best["feasible"], "evaluations": len(ev)})
-        curves.setdefault((exp, method), []).append(best_f - best["f_star"])
+        curves.setdefault((exp, method), []).append(best_f - best["f_star"] if analytic else best_f)
     return pd.DataFrame(rows), curves
 
 
@@ -65,12 +74,18 @@ def summarize(runs: pd.DataFrame) -> pd.DataFrame:
 
 
 def markdown(summary: pd.DataFrame) -> str:
-    header = ["method", "runs", "m1 ‖x − x*‖", "m2 Σ violation", "m3 settling (evals)", "m4 best f", "best feasible"]
     lines = []
     for prob, g in summary.groupby("problem"):
         def cell(r, m, fmt):
             return f"{r[m + '_median']:{fmt}} ({r[m + '_iqr']:{fmt}})"
 
+        if prob in ROBOT_BENCHMARKS:  # Fig. 3.17, bottom row
+            header = ["method", "runs", "m2 Σ violation", "m3 settling (evals)", "m4 best φ", "best feasible"]
+            rows = [[r["method"], str(r["runs"]), cell(r, "m2", ".2g"), cell(r, "m3", ".0f"), cell(r, "m4", ".4f"),
+                     f"{r['feasible_frac']:.0%}"] for _, r in g.iterrows()]
+            lines += markdown_section(f"{prob} (robot benchmark, φ maximized)", header, rows)
+            continue
+        header = ["method", "runs", "m1 ‖x − x*‖", "m2 Σ violation", "m3 settling (evals)", "m4 best f", "best feasible"]
         rows = [[r["method"], str(r["runs"]), cell(r, "m1", ".3g"), cell(r, "m2", ".2g"), cell(r, "m3", ".0f"),
                  cell(r, "m4", ".8g"), f"{r['feasible_frac']:.0%}"] for _, r in g.iterrows()]
         lines += markdown_section(f"{prob} (f* = {g['f_star'].iloc[0]:.10g})", header, rows)
@@ -94,14 +109,18 @@ def plot(curves: dict, path: Path) -> None:
             for i, c in enumerate(cs):
                 M[i, :len(c)] = c
                 M[i, len(c):] = c[-1]
-            M = np.where(np.isfinite(M), np.maximum(M, 1e-12), np.nan)
+            robot = prob in ROBOT_BENCHMARKS
+            M = np.where(np.isfinite(M), M if robot else np.maximum(M, 1e-12), np.nan)
             with warnings.catch_warnings():  # columns where no run is feasible yet
                 warnings.simplefilter("ignore", RuntimeWarning)
                 q = np.nanpercentile(M, [25, 50, 75], axis=0)
             x = np.arange(1, n + 1)
             ax.plot(x, q[1], label=method)
             ax.fill_between(x, q[0], q[2], alpha=0.2)
-        ax.set(yscale="log", title=prob, xlabel="evaluations", ylabel="best feasible f − f*")
+        if prob in ROBOT_BENCHMARKS:
+            ax.set(title=prob, xlabel="evaluations", ylabel="best feasible φ")
+        else:
+            ax.set(yscale="log", title=prob, xlabel="evaluations", ylabel="best feasible f − f*")
         ax.legend(fontsize=8)
     fig.tight_layout()
     save_figure(fig, path, dpi=100)
@@ -116,7 +135,7 @@ def main(argv=None) -> int:
     out.mkdir(parents=True, exist_ok=True)
     runs, curves = load(args.dir)
     if runs.empty:
-        print(f"study_381: no finished analytic runs below {args.dir}", file=sys.stderr)
+        print(f"study_381: no finished benchmark runs below {args.dir}", file=sys.stderr)
         return 1
     summary = summarize(runs)
     save_csv(summary, out / "study_381.csv")

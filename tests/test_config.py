@@ -7,6 +7,7 @@ from pathlib import Path
 import pytest
 
 from tests.conftest import compose_config
+from wbopt.errors import ConfigError
 from wbopt.run.build import prepare
 
 CONF = Path(__file__).resolve().parents[1] / "conf"
@@ -18,8 +19,25 @@ OPTIMIZERS = sorted(p.stem for p in (CONF / "optimizer").glob("*.yaml"))
 @pytest.mark.parametrize("optimizer", OPTIMIZERS)
 def test_every_preset_composes_and_instantiates(experiment, optimizer):
     cfg = compose_config([f"experiment={experiment}", f"optimizer={optimizer}", "seed=4"])
+    if cfg.optimizer.x0 == "baseline" and cfg.baseline is None:
+        with pytest.raises(ConfigError) as err:  # nothing hand-tuned to evaluate
+            prepare(cfg)
+        assert str(err.value) == "baseline=None: this experiment has no hand-tuned profile"
+        return
     exp, opt = prepare(cfg)
     assert opt.ask().shape[1] == exp.problem.dimension
+
+
+CONTROLLERS = sorted(p.stem for p in (CONF / "controller").glob("*.yaml"))
+
+
+@pytest.mark.parametrize("controller", CONTROLLERS)
+def test_every_controller_composes_with_the_lwr_table(controller):
+    cfg = compose_config(["experiment=lwr_table", f"controller={controller}"])
+    exp, opt = prepare(cfg)
+    names = exp.problem.controller.priority_names
+    assert names == {"uf": ["ee", "posture"], "ghc": ["ee_under_posture", "posture_under_ee"]}[controller]
+    assert exp.problem.dimension == 10 and len(exp.problem.constraint_names) == 6
 
 
 def wbopt(*args, cwd):

@@ -8,6 +8,7 @@ import pinocchio as pin
 
 from wbopt.errors import ConfigError
 from wbopt.robots.assets import find_installed_urdf
+from wbopt.robots.point_kinematics import PointKinematics
 
 
 class RobotModel:
@@ -23,6 +24,7 @@ class RobotModel:
         self.effort = np.asarray(effort, dtype=float)  # N m
         self.velocity = np.asarray(velocity, dtype=float)  # rad/s
         self.zeros_nv = np.zeros(model.nv)  # shared zero vector (e.g. q̈ = 0); never written to
+        self.points = PointKinematics(model)  # compiled p, J, J̇q̇ of the points tasks register
 
     @property
     def nv(self) -> int:

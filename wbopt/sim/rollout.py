@@ -120,32 +120,16 @@ class Rollout:
         q_new = q + dt / 6.0 * (v + 2 * v2 + 2 * v3 + v4)
         return q_new, v + dt / 6.0 * (k1v + 2 * k2v + 2 * k3v + k4v)
 
-    def _point_groups(self, watch):
-        """Parent joints of the watch points and, per point, (joint slot, homogeneous local point)."""
-        joints: list[int] = []
-        slots, local = [], []
-        for jid, p in self.watch_ids(watch):
-            if jid not in joints:
-                joints.append(jid)
-            slots.append(joints.index(jid))
-            local.append(np.append(p, 1.0))
-        return joints, np.array(slots, dtype=int), np.array(local).reshape(-1, 4)
-
     def run(self, controller, alpha: np.ndarray, watch: list[WatchPoint] = ()) -> Trajectory:
         """Run with priorities `alpha` of shape (steps, n_tasks) sampled at self.times."""
         n, T = self.robot.nv, self.steps
-        joints, slots, local = self._point_groups(list(watch))
-        oMi = self.robot.data.oMi
         qs, vs, taus = np.empty((T, n)), np.empty((T, n)), np.empty((T, n))
-        H = np.empty((T, len(joints), 4, 4))  # placements of the watch points' joints
         q, v = self.q0.copy(), np.zeros(n)
         status, reason, k, m, bound = "ok", "", 0, 0, self.max_velocity
         try:
             for k in range(T):
                 tau = controller.torque(q, v, self.times[k], alpha[k])
                 qs[k], vs[k], taus[k] = q, v, tau
-                for g, jid in enumerate(joints):  # joints placed by the controller's kinematics
-                    H[k, g] = oMi[jid].homogeneous
                 m = k + 1  # rows recorded
                 q, v = self._step(q, v, tau)
                 vmax = _max_abs(v)
@@ -159,7 +143,8 @@ class Rollout:
                     break
         except Exception as exc:  # noqa: BLE001 - a rollout never raises to the optimizer
             status, reason = "failed", f"{type(exc).__name__}: {exc} at t={self.times[k]:.3f} s"
-        # world positions of every watch point at every step, in one vectorized pass
-        pts = np.einsum("tpij,pj->tpi", H[:m, slots, :3, :], local) if len(slots) else np.empty((m, 0, 3))
+        # world positions of every watch point at every step, in one compiled pass over qs
+        points = self.watch_ids(list(watch))
+        pts = self.robot.points.positions(qs[:m], points) if points else np.empty((m, 0, 3))
         return Trajectory(self.times[:m], qs[:m], vs[:m], taus[:m], np.asarray(alpha)[:m], pts,
                           status, reason, T)

@@ -33,18 +33,17 @@ class TaskTerms(NamedTuple):
 
 
 def update_kinematics(robot, q: np.ndarray, v: np.ndarray) -> None:
-    """Fill robot.data with M, F = C q̇ + g, joint Jacobians and zero-acceleration motion.
+    """Fill robot.data's M (full, symmetric) and nle = C q̇ + g, and robot.points for (q, v).
 
-    After this call `data.M` (full, symmetric), `data.nle`, `data.J`, the placements and
-    the joint accelerations at q̈ = 0 (used for J̇ q̇) are consistent with (q, v). Four
-    targeted calls cost a third of computeAllTerms plus a second kinematics pass.
+    The registered points' positions, Jacobians and J̇q̇ come from one compiled pass
+    (robots.point_kinematics); pinocchio's frame functions are not called, so data.oMi,
+    data.oMf and data.J are not updated here.
     """
     model, data = robot.model, robot.data
-    pin.forwardKinematics(model, data, q, v, robot.zeros_nv)  # placements, v, a(q̈ = 0)
-    pin.computeJointJacobians(model, data)  # from the placements just computed
     pin.crba(model, data, q)
     pin.nonLinearEffects(model, data, q, v)
     symmetrize_upper(data.M)  # pinocchio documents only crba's upper triangle as filled
+    robot.points.update(q, v)
 
 
 class Task(ABC):

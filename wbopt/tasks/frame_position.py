@@ -3,12 +3,9 @@
 from __future__ import annotations
 
 import numpy as np
-import pinocchio as pin
 
 from wbopt.errors import ConfigError
 from wbopt.tasks.base import Task, TaskTerms, pd_reference
-
-_LWA = pin.ReferenceFrame.LOCAL_WORLD_ALIGNED
 
 
 class FramePositionTask(Task):
@@ -26,19 +23,18 @@ class FramePositionTask(Task):
             raise ConfigError(f"tasks.{name}.goal", np.asarray(goal).reshape(-1).tolist(),
                               "expected 3 finite coordinates (m)")
         self.goal = goal_arr
+        self.slot = robot.points.register(self.frame_id)  # the frame's origin, computed every step
 
     def position(self, robot) -> np.ndarray:
-        return robot.data.oMf[self.frame_id].translation
+        return robot.points.position[self.slot]
 
     def jacobian(self, robot, q: np.ndarray) -> np.ndarray:
-        return pin.getFrameJacobian(robot.model, robot.data, self.frame_id, _LWA)[:3]
+        return robot.points.jacobian[self.slot]
 
     def reference(self, robot, q: np.ndarray, v: np.ndarray, t: float) -> np.ndarray:
         return self.terms(robot, q, v, t).b
 
     def terms(self, robot, q: np.ndarray, v: np.ndarray, t: float) -> TaskTerms:
-        model, data = robot.model, robot.data
-        J = pin.getFrameJacobian(model, data, self.frame_id, _LWA)
-        x = data.oMf[self.frame_id].translation  # updated by getFrameJacobian
-        drift = pin.getFrameClassicalAcceleration(model, data, self.frame_id, _LWA).linear  # J̇q̇
-        return TaskTerms(J[:3], pd_reference(self.kp, self.kd, self.goal, x, J, v, drift))
+        pts, s = robot.points, self.slot
+        J = pts.jacobian[s]  # 3×n, world axes (pinocchio's LOCAL_WORLD_ALIGNED)
+        return TaskTerms(J, pd_reference(self.kp, self.kd, self.goal, pts.position[s], J, v, pts.drift[s]))

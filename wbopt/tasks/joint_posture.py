@@ -3,8 +3,15 @@
 from __future__ import annotations
 
 import numpy as np
+from numba import njit
 
 from wbopt.tasks.base import Task
+
+
+@njit(cache=True)
+def joint_pd(kp, kd, goal, q, v):
+    """b = Kp (q* − q) − Kd q̇, compiled (one call instead of four numpy operations)."""
+    return kp * (goal - q) - kd * v
 
 
 class JointPostureTask(Task):
@@ -19,4 +26,4 @@ class JointPostureTask(Task):
         return self._eye
 
     def reference(self, robot, q: np.ndarray, v: np.ndarray, t: float) -> np.ndarray:
-        return self.kp * (self.goal - q) - self.kd * v
+        return joint_pd(self.kp, self.kd, self.goal, q, v)
