@@ -19,30 +19,53 @@ def generalized_projectors(A, rows, alpha, tol):
     strongly task i is projected into the null space of task j (alpha[i, i] is ignored). The
     other tasks' rows are taken in decreasing alpha (ties keep task order), orthonormalized one
     by one with (modified) Gram–Schmidt — a row whose residual norm is ≤ tol is dropped — and
-    each orthonormal row β_r keeps the alpha a_r of the row it came from.
+    each orthonormal row β_r keeps the alpha a_r of the row it came from. Scalar loops on
+    preallocated arrays (numpy's small products would allocate on every call).
     """
     k, n = rows.shape[0] - 1, A.shape[1]
-    P = np.empty((k, n, n))
+    P = np.zeros((k, n, n))
     basis = np.empty((A.shape[0], n))
     r = np.empty(n)
+    order = np.empty(k, dtype=np.int64)
     for i in range(k):
-        others = np.array([j for j in range(k) if j != i], dtype=np.int64)
-        order = others[np.argsort(-alpha[i, others], kind="mergesort")]
-        P[i] = np.eye(n)
-        m = 0
-        for j in order:
-            a = alpha[i, j]
+        m = 0  # the other tasks by decreasing alpha[i, j], stable (insertion sort: k is small)
+        for j in range(k):
+            if j == i:
+                continue
+            pos = m
+            while pos > 0 and alpha[i, order[pos - 1]] < alpha[i, j]:
+                order[pos] = order[pos - 1]
+                pos -= 1
+            order[pos] = j
+            m += 1
+        for a in range(n):
+            P[i, a, a] = 1.0
+        nb = 0
+        for oi in range(m):
+            j = order[oi]
+            weight = alpha[i, j]
             for row in range(rows[j], rows[j + 1]):
-                r[:] = A[row]
-                for s in range(m):
-                    r -= (basis[s] @ r) * basis[s]
-                norm = np.sqrt(r @ r)
+                for a in range(n):
+                    r[a] = A[row, a]
+                for s_ in range(nb):
+                    dot = 0.0
+                    for a in range(n):
+                        dot += basis[s_, a] * r[a]
+                    for a in range(n):
+                        r[a] -= dot * basis[s_, a]
+                norm = 0.0
+                for a in range(n):
+                    norm += r[a] * r[a]
+                norm = np.sqrt(norm)
                 if norm <= tol:
                     continue
-                basis[m] = r / norm
-                if a != 0.0:
-                    P[i] -= a * np.outer(basis[m], basis[m])
-                m += 1
+                for a in range(n):
+                    basis[nb, a] = r[a] / norm
+                if weight != 0.0:
+                    for a in range(n):
+                        for c in range(n):
+                            P[i, a, c] -= weight * basis[nb, a] * basis[nb, c]
+                nb += 1
     return P
 
 
@@ -64,11 +87,19 @@ def ghc_qp(M, nle, A, b, rows, P, reg, reg_tau):
     for c in range(n):
         E[c, c] = 1.0
     for j in range(k):
-        J = A[rows[j]:rows[j + 1]]
         o = n * (j + 1)
-        H[o:o + n, o:o + n] += J.T @ J
-        g[o:o + n] = -(J.T @ b[rows[j]:rows[j + 1]])
-        E[:, o:o + n] = -(M @ P[j])
+        for row in range(rows[j], rows[j + 1]):
+            for a in range(n):
+                Ja = A[row, a]
+                g[o + a] -= Ja * b[row]
+                for c in range(n):
+                    H[o + a, o + c] += Ja * A[row, c]
+        for a in range(n):
+            for c in range(n):
+                s = 0.0
+                for m in range(n):
+                    s += M[a, m] * P[j, m, c]
+                E[a, o + c] = -s
     return H, g, E, nle.copy()
 
 

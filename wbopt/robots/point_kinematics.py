@@ -35,59 +35,105 @@ def _joint_axis(joint) -> tuple[int, np.ndarray]:
     raise ConfigError("robot", name, "compiled kinematics handles 1-DoF revolute/prismatic joints only")
 
 
-@njit(cache=True)
-def _rotation(axis, angle):
-    """Rodrigues' rotation matrix about a unit axis."""
-    x, y, z = axis
-    c, s = np.cos(angle), np.sin(angle)
-    C = 1.0 - c
-    return np.array([[c + x * x * C, x * y * C - z * s, x * z * C + y * s],
-                     [y * x * C + z * s, c + y * y * C, y * z * C - x * s],
-                     [z * x * C - y * s, z * y * C + x * s, c + z * z * C]])
+@njit(cache=True, inline="always")
+def _cross_into(out, a, b):
+    out[0] = a[1] * b[2] - a[2] * b[1]
+    out[1] = a[2] * b[0] - a[0] * b[2]
+    out[2] = a[0] * b[1] - a[1] * b[0]
 
 
 @njit(cache=True)
 def joint_frames(q, v, parents, place_R, place_p, axes, kinds, R, o, z, w, vo):
-    """World rotation R, origin o, axis z, link angular velocity w and origin velocity vo of every joint."""
+    """World rotation R, origin o, axis z, link angular velocity w and origin velocity vo of every joint.
+
+    Scalar loops on preallocated arrays: 3×3 products through numpy would allocate (and
+    call BLAS) several times per joint, which costs more than the arithmetic.
+    """
+    Rp = np.empty((3, 3))
+    E = np.empty((3, 3))
+    d = np.empty(3)
+    c3 = np.empty(3)
     for i in range(1, parents.shape[0]):
         lam, k = parents[i], i - 1
-        Rp = R[lam] @ place_R[i]
-        op = o[lam] + R[lam] @ place_p[i]
-        if kinds[i] == REVOLUTE:
-            R[i] = Rp @ _rotation(axes[i], q[k])
-            o[i] = op
+        for a in range(3):  # Rp = R_λ · place_R_i, o_i = o_λ + R_λ · place_p_i
+            s = o[lam, a]
+            for b in range(3):
+                s += R[lam, a, b] * place_p[i, b]
+                t = 0.0
+                for c in range(3):
+                    t += R[lam, a, c] * place_R[i, c, b]
+                Rp[a, b] = t
+            o[i, a] = s
+        x, y, zz = axes[i, 0], axes[i, 1], axes[i, 2]
+        for a in range(3):
+            z[i, a] = Rp[a, 0] * x + Rp[a, 1] * y + Rp[a, 2] * zz
+        if kinds[i] == REVOLUTE:  # R_i = Rp · exp([axis]× q), Rodrigues
+            cq, sq = np.cos(q[k]), np.sin(q[k])
+            C = 1.0 - cq
+            E[0, 0], E[0, 1], E[0, 2] = cq + x * x * C, x * y * C - zz * sq, x * zz * C + y * sq
+            E[1, 0], E[1, 1], E[1, 2] = y * x * C + zz * sq, cq + y * y * C, y * zz * C - x * sq
+            E[2, 0], E[2, 1], E[2, 2] = zz * x * C - y * sq, zz * y * C + x * sq, cq + zz * zz * C
+            for a in range(3):
+                for b in range(3):
+                    R[i, a, b] = Rp[a, 0] * E[0, b] + Rp[a, 1] * E[1, b] + Rp[a, 2] * E[2, b]
         else:
             R[i] = Rp
-            o[i] = op + Rp @ (axes[i] * q[k])
-        z[i] = Rp @ axes[i]
-        vo[i] = vo[lam] + np.cross(w[lam], o[i] - o[lam])
-        if kinds[i] == PRISMATIC:
-            vo[i] += z[i] * v[k]
-        w[i] = w[lam] + (z[i] * v[k] if kinds[i] == REVOLUTE else 0.0 * z[i])
+            for a in range(3):
+                o[i, a] += z[i, a] * q[k]
+        for a in range(3):
+            d[a] = o[i, a] - o[lam, a]
+        _cross_into(c3, w[lam], d)
+        for a in range(3):
+            vo[i, a] = vo[lam, a] + c3[a]
+            if kinds[i] == PRISMATIC:
+                vo[i, a] += z[i, a] * v[k]
+                w[i, a] = w[lam, a]
+            else:
+                w[i, a] = w[lam, a] + z[i, a] * v[k]
 
 
 @njit(cache=True)
 def point_terms(v, parents, kinds, R, o, z, w, vo, joint, local, pos, J, drift):
     """p, J (3×n, world axes) and J̇q̇ of each point (joint[r], local[r]) into pos, J, drift."""
+    p = np.empty(3)
+    pdot = np.empty(3)
+    d = np.empty(3)
+    c3 = np.empty(3)
+    wz = np.empty(3)
+    e = np.empty(3)
     for r in range(joint.shape[0]):
         j = joint[r]
-        p = o[j] + R[j] @ local[r]
-        pos[r] = p
-        pdot = vo[j] + np.cross(w[j], p - o[j])
+        for a in range(3):
+            p[a] = o[j, a] + R[j, a, 0] * local[r, 0] + R[j, a, 1] * local[r, 1] + R[j, a, 2] * local[r, 2]
+            pos[r, a] = p[a]
+            d[a] = p[a] - o[j, a]
+        _cross_into(c3, w[j], d)
+        for a in range(3):
+            pdot[a] = vo[j, a] + c3[a]
+            drift[r, a] = 0.0
         J[r] = 0.0
-        acc = np.zeros(3)
         k = j
         while k > 0:
             c = k - 1
-            wz = np.cross(w[k], z[k])
+            _cross_into(wz, w[k], z[k])
             if kinds[k] == REVOLUTE:
-                J[r, :, c] = np.cross(z[k], p - o[k])
-                acc += v[c] * (np.cross(wz, p - o[k]) + np.cross(z[k], pdot - vo[k]))
+                for a in range(3):
+                    d[a] = p[a] - o[k, a]
+                    e[a] = pdot[a] - vo[k, a]
+                _cross_into(c3, z[k], d)
+                for a in range(3):
+                    J[r, a, c] = c3[a]
+                _cross_into(c3, wz, d)
+                for a in range(3):
+                    drift[r, a] += v[c] * c3[a]
+                _cross_into(c3, z[k], e)
+                for a in range(3):
+                    drift[r, a] += v[c] * c3[a]
             else:
-                J[r, :, c] = z[k]
-                acc += v[c] * wz
+                for a in range(3):
+                    J[r, a, c] = z[k, a]
+                    drift[r, a] += v[c] * wz[a]
             k = parents[k]
-        drift[r] = acc
 
 
 @njit(cache=True)
@@ -96,13 +142,16 @@ def point_positions(qs, parents, place_R, place_p, axes, kinds, joint, local):
     nj = parents.shape[0]
     R, o = np.zeros((nj, 3, 3)), np.zeros((nj, 3))
     z, w, vo = np.zeros((nj, 3)), np.zeros((nj, 3)), np.zeros((nj, 3))
-    R[0] = np.eye(3)
+    for a in range(3):
+        R[0, a, a] = 1.0
     zero = np.zeros(qs.shape[1])
     out = np.empty((qs.shape[0], joint.shape[0], 3))
     for t in range(qs.shape[0]):
         joint_frames(qs[t], zero, parents, place_R, place_p, axes, kinds, R, o, z, w, vo)
         for r in range(joint.shape[0]):
-            out[t, r] = o[joint[r]] + R[joint[r]] @ local[r]
+            j = joint[r]
+            for a in range(3):
+                out[t, r, a] = o[j, a] + R[j, a, 0] * local[r, 0] + R[j, a, 1] * local[r, 1] + R[j, a, 2] * local[r, 2]
     return out
 
 
