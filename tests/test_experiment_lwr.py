@@ -1,0 +1,129 @@
+"""The LWR experiments: lwr_table (UF vs GHC, §4.1.4) and RB1/RB2 (§3.8), end to end at small budgets."""
+
+import json
+import os
+import subprocess
+import sys
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+import pytest
+
+from tests.conftest import compose_config
+from wbopt.objectives import JointVelocityLimits, ReachingFitness
+from wbopt.run.build import prepare
+from wbopt.sim.rollout import Trajectory
+
+ROOT = Path(__file__).resolve().parents[1]
+BUDGET = int(os.environ.get("WBOPT_E2E_BUDGET", "8"))
+DURATION = float(os.environ.get("WBOPT_E2E_DURATION", "2.0"))
+
+
+def problem_of(*overrides):
+    exp, _ = prepare(compose_config(list(overrides)))
+    return exp.problem
+
+
+START_ERROR = np.linalg.norm([0.122, 0.0, 0.55])  # the flange starts at [0.478, 0, 0.7] m, p* = [0.6, 0, 0.15]
+
+
+def test_zero_uf_priorities_hold_the_arm_still_and_are_feasible():
+    p = problem_of("experiment=lwr_table", "controller=uf", "sim.duration=1.0")
+    ev = p.evaluate(np.zeros(p.dimension))
+    traj = p.simulate(np.zeros(p.dimension))
+    assert ev.feasible and ev.status == "ok"
+    np.testing.assert_allclose(traj.q, np.broadcast_to(traj.q[0], traj.q.shape), atol=1e-9)  # F compensated
+    assert ev.final_error == pytest.approx(START_ERROR, abs=1e-9)
+
+
+def test_zero_ghc_priorities_weigh_both_tasks_equally():
+    """GHC priorities order tasks, they do not switch them off: α = 0 is a plain weighting."""
+    p = problem_of("experiment=lwr_table", "controller=ghc", "sim.duration=1.0")
+    ev = p.evaluate(np.zeros(p.dimension))
+    assert ev.status == "ok" and 0.05 < ev.final_error < START_ERROR - 0.05
+
+
+@pytest.mark.parametrize("controller", ["uf", "ghc"])
+def test_reaching_straight_at_the_goal_hits_the_plate(controller):
+    """Both controllers, the hand task alone at full priority: the straight path crosses the plate."""
+    p = problem_of("experiment=lwr_table", f"controller={controller}")
+    x = np.zeros(p.dimension)
+    if controller == "uf":
+        x[:5] = 12.0  # α_ee = 1, α_posture = 0
+    else:
+        x[5:] = 12.0  # ee_under_posture = 0, posture_under_ee = 1: the posture in the hand's null space
+    ev = p.evaluate(x)
+    assert ev.status == "ok" and not ev.feasible
+    hit = [n for n, g in zip(p.constraint_names, ev.g) if g > 0]
+    assert "table_lwr_ee" in hit
+
+
+def test_rb_constraint_counts_and_feasible_start():
+    for name, count in (("rb1", 32), ("rb2", 50)):
+        p = problem_of(f"experiment={name}", "sim.duration=1.0")
+        assert p.dimension == 15
+        assert len(p.constraint_names) == count + 1  # + rollout_diverged
+        assert p.constraint_names[-1] == "rollout_diverged"
+        ev = p.evaluate(p.bounds[0])  # x0: lower, all priorities 0
+        assert ev.feasible
+
+
+def test_joint_velocity_limits(jaco):
+    lim = JointVelocityLimits(jaco, scale=0.5)
+    v = np.zeros((3, 6))
+    v[1, 2] = 0.5 * jaco.velocity[2] + 0.1
+    v[2, 0] = -0.5 * jaco.velocity[0] - 0.2
+    traj = Trajectory(np.arange(3.0), np.zeros((3, 6)), v, np.zeros((3, 6)), np.zeros((3, 1)), np.zeros((3, 0, 3)))
+    g = lim.values(traj).reshape(6, 2)
+    assert g[2, 1] == pytest.approx(0.1) and g[0, 0] == pytest.approx(0.2)
+    assert g[1, 0] == pytest.approx(-0.5 * jaco.velocity[1]) and lim.names[:2] == ["j2s6s200_joint_1_vmin",
+                                                                                   "j2s6s200_joint_1_vmax"]
+
+
+def test_max_abs_effort_fitness(jaco):
+    f = ReachingFitness(jaco, "j2s6s200_end_effector", [0, 0, 0], eps_max=10.0, u_max=40.0, effort="max_abs")
+    tau = np.zeros((4, 6))
+    tau[2, 3] = -20.0
+    pts = np.tile([[[1.0, 0.0, 0.0]]], (4, 1, 1))
+    traj = Trajectory(np.arange(4.0), np.zeros((4, 6)), np.zeros((4, 6)), tau, np.zeros((4, 1)), pts)
+    assert f.terms(traj, pts) == (4.0, 20.0)
+    assert f.value(traj, pts) == pytest.approx(-0.5 * (0.4 + 0.5))
+
+
+def run_app(*args):
+    res = subprocess.run([sys.executable, "-m", "wbopt.run.app", *args], capture_output=True, text=True, timeout=900)
+    assert res.returncode == 0, res.stderr[-3000:]
+    return res
+
+
+def test_lwr_table_study_end_to_end(tmp_path):
+    out = tmp_path / "lt"
+    run_app("-m", "experiment=lwr_table", "controller=uf,ghc", "seed=1,2", f"budget={BUDGET}",
+            f"sim.duration={DURATION}", f"hydra.sweep.dir={out}")
+    res = subprocess.run([sys.executable, str(ROOT / "analysis" / "lwr_table.py"), str(out), "--out", str(tmp_path)],
+                         capture_output=True, text=True, timeout=120)
+    assert res.returncode == 0, res.stderr
+    s = pd.read_csv(tmp_path / "lwr_table.csv").set_index("controller")
+    assert list(s.index) == ["ghc", "uf"] and (s["runs"] == 2).all()
+    assert ((s["fitness_mean"] >= -1) & (s["fitness_mean"] <= 0)).all()
+    assert 0.0 <= s["ks_p_value"].iloc[0] <= 1.0
+    assert "Kolmogorov" in res.stdout and (tmp_path / "lwr_table.png").stat().st_size > 1000
+
+
+def test_rb_benchmarks_through_study_381(tmp_path):
+    out = tmp_path / "rb"
+    run_app("-m", "experiment=rb1,rb2", "optimizer=cca,slsqp", "seed=1", f"budget={BUDGET}",
+            f"sim.duration={DURATION}", f"hydra.sweep.dir={out}")
+    res = subprocess.run([sys.executable, str(ROOT / "analysis" / "study_381.py"), str(out), "--out", str(tmp_path)],
+                         capture_output=True, text=True, timeout=120)
+    assert res.returncode == 0, res.stderr
+    s = pd.read_csv(tmp_path / "study_381.csv").set_index(["problem", "method"])
+    assert set(s.index) == {(b, m) for b in ("rb1", "rb2") for m in ("cca", "slsqp")}
+    # every method starts from the feasible all-zero priorities; cca never leaves the feasible set
+    assert s.loc[("rb1", "cca"), "m2_median"] == 0.0 and s.loc[("rb2", "cca"), "m2_median"] == 0.0
+    assert s["m1_median"].isna().all() and s["m4_median"].between(-1, 0).all()
+    assert "### rb1 (robot benchmark" in res.stdout
+    for best in out.rglob("best.json"):
+        b = json.loads(best.read_text())
+        assert len(b["constraints"]) in (33, 51)
