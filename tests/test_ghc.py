@@ -164,3 +164,15 @@ def test_one_task_is_refused(jaco):
     with pytest.raises(ConfigError) as err:
         GHC(jaco, two_tasks(jaco)[:1])
     assert str(err.value) == "tasks=['ee']: the GHC needs at least two tasks"
+
+
+def test_an_infeasible_qp_ends_the_rollout_as_failed():
+    """Torques too weak to hold the arm and speeds bounded near zero: no χ satisfies the QP."""
+    from wbopt.sim import Rollout
+
+    robot = load_urdf_robot("jaco", JACO, effort_limits=[0.01] * 6, velocity_limits_deg=[0.001] * 6)
+    ghc = GHC(robot, two_tasks(robot), velocity_horizon=0.01)
+    rollout = Rollout(robot, [30, 90, 90, 90, 180, 0], dt=0.01, duration=0.1)
+    traj = rollout.run(ghc, np.full((rollout.steps, 2), 0.5))
+    assert traj.status == "failed" and len(traj.t) == 0
+    assert traj.reason == "QPFailure: GHC QP (daqp) found no solution at t=0.000 s"
