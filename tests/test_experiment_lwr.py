@@ -127,3 +127,18 @@ def test_rb_benchmarks_through_study_381(tmp_path):
     for best in out.rglob("best.json"):
         b = json.loads(best.read_text())
         assert len(b["constraints"]) in (33, 51)
+    # the independent check re-simulates every best from config.yaml + best.json
+    verify = [sys.executable, "-m", "wbopt.run.verify", str(out)]
+    res = subprocess.run(verify, capture_output=True, text=True, timeout=300)
+    assert res.returncode == 0, res.stderr
+    v = pd.read_csv(out / "verify.csv")
+    assert len(v) == 4 and (v["fitness_diff"] == 0).all()
+    assert (v.loc[v["method"] == "cca", "violated"] == 0).all()
+    assert "| rb2 | RegularizedUF | cca | 1 | 51 | 0 |" in res.stdout
+    # a best.json that claims what the simulation does not give is caught
+    best = next(p for p in out.rglob("best.json") if "cca" in str(p))
+    b = json.loads(best.read_text())
+    b["fitness"] += 0.01
+    best.write_text(json.dumps(b))
+    res = subprocess.run(verify, capture_output=True, text=True, timeout=300)
+    assert res.returncode == 1 and "fitness differs by 0.01" in res.stderr
