@@ -84,6 +84,20 @@ class Optimizer(ABC):
         return self.evaluations >= self.budget
 
     @property
+    def incumbent_violation(self) -> float:
+        """Σ_j max(0, g_j) of the solution the method holds as its current one.
+
+        By default that is `result` (best feasible, else least violating); the (1+1)
+        methods report their parent and the pycma strategies the best-ranked candidate of
+        the latest generation, which under a penalty may be infeasible.
+        """
+        own = getattr(self, "_incumbent_violation", None)
+        if own is not None:
+            return own
+        g = self.result.g
+        return float(np.sum(np.maximum(g, 0.0))) if g is not None else float("nan")
+
+    @property
     def result(self) -> OptimResult:
         if self._best_x is not None:
             return OptimResult(self._best_x, self._best_cost, self._best_g, True, self.evaluations)

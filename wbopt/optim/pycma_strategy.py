@@ -55,6 +55,7 @@ class PycmaStrategy(Optimizer):
 
     def _tell(self, X, costs, G) -> None:
         if len(X) == len(self._asked):  # a truncated last batch is not told to pycma
-            values = self._ranking_values(X, costs, G)
-            self.es.tell(list(self._asked), np.asarray(values, dtype=float).tolist())
+            values = np.asarray(self._ranking_values(X, costs, G), dtype=float)
+            self._incumbent_violation = float(np.sum(np.maximum(G[int(np.argmin(values))], 0.0)))
+            self.es.tell(list(self._asked), values.tolist())
             self._after_tell()

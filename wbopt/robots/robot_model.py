@@ -70,10 +70,22 @@ def load_urdf_robot(
     Limits come from the URDF; `position_limits_deg` ([[lo, hi], ...], degrees),
     `effort_limits` (N m) and `velocity_limits_deg` (deg/s) override them.
     """
+    return robot_with_limits(name, build_urdf_model(urdf, distribution),
+                             position_limits_deg, effort_limits, velocity_limits_deg)
+
+
+def build_urdf_model(urdf: str, distribution: str) -> pin.Model:
+    """The pinocchio model of an installed URDF, continuous joints made revolute; fixed base only."""
     path = find_installed_urdf(distribution, urdf)
     model = pin.buildModelFromXML(_continuous_to_revolute(path.read_text()))
     if model.nq != model.nv:
         raise ConfigError("robot.urdf", urdf, "only fixed-base robots with revolute/prismatic joints")
+    return model
+
+
+def robot_with_limits(name: str, model: pin.Model, position_limits_deg=None, effort_limits=None,
+                      velocity_limits_deg=None) -> RobotModel:
+    """A RobotModel with the model's URDF limits, overridden where an override is given."""
     robot = RobotModel(
         name=name,
         model=model,

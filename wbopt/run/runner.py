@@ -118,6 +118,8 @@ def _optimize(opt, problem, rows: list, ident: dict, checkpoint=None) -> None:
             if checkpoint is not None and len(rows) % CHECKPOINT_EVERY == 0:
                 checkpoint(rows)
         opt.tell(X, np.asarray(costs), np.asarray(G))
+        for row in rows[len(rows) - len(X):]:  # the method's own current solution after this batch
+            row["incumbent_violation"] = opt.incumbent_violation
 
 
 def _ordered(df: pd.DataFrame) -> pd.DataFrame:
