@@ -1,6 +1,10 @@
-"""Benchmark: the Jaco 3-task rollout next to the bare pinocchio floor, in one run.
+"""Benchmark: an experiment's rollout next to the bare pinocchio floor, in one run.
 
     python analysis/bench_rollout.py [--repeats 15] [experiment=jaco_wall ...overrides]
+
+The parameters are the experiment's hand-tuned `baseline` where it has one, else its
+optimizer start point (e.g. experiment=icub_one_hand: the posture task alone), else all
+priorities at 0.5 (every weight in the middle of the box).
 
 Prints one JSON line: steps, rollout_s (median), per_step_us, floor_per_step_us
 (pinocchio computeAllTerms + ABA per step alone, median, measured in the same run),
@@ -20,7 +24,7 @@ import numpy as np
 import pinocchio as pin
 from hydra import compose, initialize_config_module
 
-from wbopt.run.build import baseline_params, build_experiment
+from wbopt.run.build import baseline_params, build_experiment, start_point
 
 
 def floor_per_step(robot, steps: int, q0) -> float:
@@ -42,7 +46,12 @@ def main() -> None:
         cfg = compose(config_name="config", overrides=args.overrides)
     exp = build_experiment(cfg)
     problem = exp.problem
-    x = baseline_params(cfg, problem)
+    if cfg.get("baseline") is not None:
+        x = baseline_params(cfg, problem)
+    elif cfg.optimizer.x0 not in ("random", "lower", "center", "baseline", "start"):
+        x = start_point(cfg, problem, np.random.default_rng(0))
+    else:
+        x = 0.5 * (problem.bounds[0] + problem.bounds[1])
     problem.evaluate(x)  # warm-up: compiles the numba kernels
     steps = problem.rollout.steps
     rollouts, floors = [], []
@@ -54,7 +63,8 @@ def main() -> None:
     rollout_s = statistics.median(rollouts)
     floor_us = statistics.median(floors) * 1e6
     print(json.dumps({
-        "experiment": cfg.experiment_name, "tasks": len(problem.controller.tasks), "steps": steps,
+        "experiment": cfg.experiment_name, "dof": exp.robot.nv, "tasks": len(problem.controller.tasks),
+        "steps": steps,
         "rollout_s": round(rollout_s, 5), "per_step_us": round(rollout_s / steps * 1e6, 2),
         "floor_per_step_us": round(floor_us, 2), "ratio": round(rollout_s / steps * 1e6 / floor_us, 2),
         "rollout_status": ev.status, "repeats": args.repeats,

@@ -2,8 +2,8 @@
 
 from wbopt.objectives.constraints import (ConstraintSet, JointPositionLimits, JointVelocityLimits, ObstacleDistance,
                                           TorqueLimits)
-from wbopt.objectives.fitness import ReachingFitness
+from wbopt.objectives.fitness import MultiReachingFitness, ReachingFitness
 from wbopt.objectives.problem import Evaluation, RolloutProblem
 
-__all__ = ["ConstraintSet", "Evaluation", "JointPositionLimits", "JointVelocityLimits", "ObstacleDistance",
+__all__ = ["ConstraintSet", "Evaluation", "JointPositionLimits", "JointVelocityLimits", "MultiReachingFitness", "ObstacleDistance",
            "ReachingFitness", "RolloutProblem", "TorqueLimits"]

@@ -46,3 +46,28 @@ class ReachingFitness:
             return -1.0
         err, effort = self.terms(traj, points)
         return -0.5 * (min(1.0, err / self.eps_max) + min(1.0, effort / self.u_max))
+
+
+class MultiReachingFitness:
+    """φ = −½ (Σ_k min(1, Σ_t ‖p_k,t − p_k*‖ / ε_max) + min(1, U / u_max)), thesis Eq. 4.2.
+
+    One tracking term per target {frame, goal} (two hands in §4.2), one effort term U as in
+    ReachingFitness, so φ ∈ [−(K + 1)/2, 0] for K targets. `goal` (the first target's) is
+    what the tables' final distance reports. A rollout that did not finish scores the floor.
+    """
+
+    def __init__(self, robot, targets, eps_max: float, u_max: float, effort: str = "sum_squares"):
+        targets = list(targets)
+        if not targets:
+            raise ConfigError("fitness.targets", [], "at least one {frame, goal} target is needed")
+        self.parts = [ReachingFitness(robot, t["frame"], t["goal"], eps_max, u_max, effort) for t in targets]
+        self.points = [p.points[0] for p in self.parts]
+        self.goal = self.parts[0].goal
+
+    def value(self, traj, points: np.ndarray) -> float:
+        if not traj.ok:
+            return -0.5 * (len(self.parts) + 1)
+        first = self.parts[0]
+        errors = [p.terms(traj, points[:, k:k + 1])[0] for k, p in enumerate(self.parts)]
+        _, effort = first.terms(traj, points[:, :1])
+        return -0.5 * (sum(min(1.0, e / first.eps_max) for e in errors) + min(1.0, effort / first.u_max))

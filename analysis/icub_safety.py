@@ -1,0 +1,160 @@
+"""Thesis §4.2 (Fig. 4.7B / 4.8B): safety and fitness of the iCub wall experiments, from run tables.
+
+    python analysis/icub_safety.py DIR [--out OUT]
+
+Per experiment × method: the median final best feasible fitness (a run without a feasible
+solution counts the fitness floor), the number of runs whose reported best violates any
+constraint — from DIR/verify.csv when `python -m wbopt.run.verify DIR` has been run (an
+independent re-simulation), else from best.json — the runs whose incumbent was ever
+infeasible, and the share of evaluated candidates that were infeasible. Figures, per
+experiment: EXP_fig_B.png (median and IQR of the best fitness and of the incumbent's summed
+violation against evaluations, per method) and EXP_best.png (priorities α_i(t) and joint
+torques of the best cca run). Writes icub_safety.csv.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+import warnings
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+import yaml
+
+sys.path.insert(0, str(Path(__file__).resolve().parent))  # run as a script
+from common import markdown_section, quartiles, save_csv, save_figure  # noqa: E402
+
+EXPERIMENTS = {"icub_one_hand": -1.0, "icub_two_hands": -1.5}  # experiment → fitness floor
+
+
+def load(root: Path) -> tuple[pd.DataFrame, dict]:
+    verified = {}
+    if (root / "verify.csv").exists():
+        v = pd.read_csv(root / "verify.csv")
+        verified = {Path(f).name: int(n) for f, n in zip(v["folder"], v["violated"])}
+    rows, curves = [], {}
+    for status_path in sorted(root.rglob("status.json")):
+        folder = status_path.parent
+        if json.loads(status_path.read_text()).get("status") != "done":
+            continue
+        cfg = yaml.safe_load((folder / "config.yaml").read_text())
+        exp = cfg.get("experiment_name")
+        if exp not in EXPERIMENTS:
+            continue
+        ev = pd.read_parquet(folder / "evaluations.parquet")
+        best = json.loads((folder / "best.json").read_text())
+        violated = verified.get(folder.name, sum(g > 0 for g in best["constraints"].values()))
+        method, floor = cfg["optimizer"]["name"], EXPERIMENTS[exp]
+        rows.append({"experiment": exp, "method": method, "seed": int(cfg["seed"]), "folder": str(folder),
+                     "final_fitness": best["fitness"] if best["feasible"] else floor,
+                     "best_violates": violated > 0, "violations_source": "verify" if verified else "best.json",
+                     "incumbent_ever_infeasible": bool((ev["incumbent_violation"] > 0).any()),
+                     "infeasible_candidates": float(1.0 - ev["feasible"].mean()), "evaluations": len(ev),
+                     "constraints": len(best["constraints"])})
+        curves.setdefault((exp, method), []).append(
+            (ev["best_fitness"].fillna(floor).to_numpy(), ev["incumbent_violation"].to_numpy()))
+    return pd.DataFrame(rows), curves
+
+
+def summarize(runs: pd.DataFrame) -> pd.DataFrame:
+    out = []
+    for (exp, method), g in runs.groupby(["experiment", "method"], sort=True):
+        q25, q50, q75 = quartiles(g["final_fitness"])
+        out.append({"experiment": exp, "method": method, "runs": len(g), "median_fitness": q50, "iqr": q75 - q25,
+                    "runs_best_violates": int(g["best_violates"].sum()), "source": g["violations_source"].iloc[0],
+                    "runs_incumbent_ever_infeasible": int(g["incumbent_ever_infeasible"].sum()),
+                    "infeasible_candidates": g["infeasible_candidates"].mean(),
+                    "constraints": int(g["constraints"].iloc[0]), "evaluations": int(g["evaluations"].median())})
+    return pd.DataFrame(out)
+
+
+def markdown(summary: pd.DataFrame) -> str:
+    header = ["method", "runs", "median final φ (IQR)", "runs whose best violates any constraint",
+              "runs whose incumbent was ever infeasible", "infeasible candidates", "evaluations"]
+    lines = []
+    for exp, g in summary.groupby("experiment"):
+        rows = [[r["method"], str(r["runs"]), f"{r['median_fitness']:.4f} ({r['iqr']:.4f})",
+                 f"{r['runs_best_violates']} ({r['source']})", str(r["runs_incumbent_ever_infeasible"]),
+                 f"{r['infeasible_candidates']:.0%}", str(r["evaluations"])] for _, r in g.iterrows()]
+        lines += markdown_section(f"{exp} ({int(g['constraints'].iloc[0])} constraints incl. rollout_diverged)",
+                                  header, rows)
+    return "\n".join(lines)
+
+
+def _band(ax, series: list, label: str) -> None:
+    n = max(len(s) for s in series)
+    M = np.array([np.concatenate([s, np.full(n - len(s), s[-1])]) for s in series], dtype=float)
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", RuntimeWarning)
+        q = np.nanpercentile(M, [25, 50, 75], axis=0)
+    x = np.arange(1, n + 1)
+    ax.plot(x, q[1], label=label)
+    ax.fill_between(x, q[0], q[2], alpha=0.2)
+
+
+def plot_b(curves: dict, exp: str, path: Path) -> None:
+    import matplotlib.pyplot as plt
+
+    fig, (a, b) = plt.subplots(1, 2, figsize=(11, 4))
+    for (e, method), cs in sorted(curves.items()):
+        if e == exp:
+            _band(a, [c[0] for c in cs], f"{method} ({len(cs)} runs)")
+            _band(b, [c[1] for c in cs], method)
+    a.set(xlabel="evaluations", ylabel="best feasible φ (median, IQR)", title=f"{exp}: fitness")
+    b.set(xlabel="evaluations", ylabel="Σ violation of the incumbent (median, IQR)", title=f"{exp}: constraints")
+    a.legend(fontsize=8)
+    b.legend(fontsize=8)
+    fig.tight_layout()
+    save_figure(fig, path)
+
+
+def plot_best(runs: pd.DataFrame, exp: str, path: Path) -> str | None:
+    import matplotlib.pyplot as plt
+
+    cands = runs[(runs["experiment"] == exp) & (runs["method"] == "cca") & ~runs["best_violates"]]
+    if cands.empty:
+        return None
+    folder = Path(cands.sort_values("final_fitness").iloc[-1]["folder"])
+    traj = pd.read_parquet(folder / "best_trajectory.parquet")
+    fig, (a, b) = plt.subplots(2, 1, figsize=(8, 6), sharex=True)
+    for c in [c for c in traj.columns if c.startswith("alpha_")]:
+        a.plot(traj["t"], traj[c], label=c[len("alpha_"):])
+    for c in [c for c in traj.columns if c.startswith("tau_")]:
+        b.plot(traj["t"], traj[c], lw=0.8)
+    a.set(ylabel="α_i(t)", title=f"{exp}: best cca run ({folder.name})")
+    a.legend(fontsize=8)
+    b.set(xlabel="t (s)", ylabel="joint torques (N m)")
+    fig.tight_layout()
+    save_figure(fig, path)
+    return folder.name
+
+
+def main(argv=None) -> int:
+    import matplotlib
+
+    matplotlib.use("Agg")
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("dir", type=Path)
+    ap.add_argument("--out", type=Path, default=None)
+    args = ap.parse_args(argv)
+    out = args.out or args.dir
+    out.mkdir(parents=True, exist_ok=True)
+    runs, curves = load(args.dir)
+    if runs.empty:
+        print(f"icub_safety: no finished iCub runs below {args.dir}", file=sys.stderr)
+        return 1
+    summary = summarize(runs)
+    save_csv(summary, out / "icub_safety.csv")
+    print(markdown(summary))
+    for exp in sorted(runs["experiment"].unique()):
+        plot_b(curves, exp, out / f"{exp}_fig_B.png")
+        best = plot_best(runs, exp, out / f"{exp}_best.png")
+        print(f"figures: {exp}_fig_B.png" + (f", {exp}_best.png (from {best})" if best else ""))
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,18 @@
+# @package _global_
+# Thesis §4.2: iCub upper body (17 DoF), one hand behind a wall, 15 priorities.
+# Start: the thesis posture at rest; x0 = the posture task alone active (feasible: it holds q*).
+defaults:
+  - override /robot: icub_upper
+  - override /scene: icub_wall
+  - override /tasks: icub_one_hand
+  - override /fitness: icub_one_hand
+  - override /constraints: icub_one_hand
+experiment_name: icub_one_hand
+budget: 300
+baseline: null
+sim:
+  dt: 0.01          # s (the thesis' framework integrated at 10 ms too)
+  duration: 20.0
+  q0_deg: [0, 0, 0,  -20, 30, 0, 45, 0, 0, 0,  0, 30, 0, 45, 0, 0, 0]
+optimizer:
+  x0: [0, 0, 0, 0, 0,  0, 0, 0, 0, 0,  12, 12, 12, 12, 12]

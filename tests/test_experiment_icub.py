@@ -1,0 +1,94 @@
+"""The iCub wall experiments (§4.2): sizes, the feasible start, Eq. 4.2, and a small safety study."""
+
+import os
+import subprocess
+import sys
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+import pytest
+
+from tests.conftest import compose_config
+from wbopt.objectives import MultiReachingFitness
+from wbopt.run.build import prepare
+from wbopt.sim.rollout import Trajectory
+
+ROOT = Path(__file__).resolve().parents[1]
+BUDGET = int(os.environ.get("WBOPT_E2E_BUDGET", "8"))
+DURATION = float(os.environ.get("WBOPT_E2E_DURATION", "2.0"))
+
+
+def built(*overrides):
+    return prepare(compose_config(list(overrides)))
+
+
+@pytest.mark.parametrize("experiment, params, constraints", [("icub_one_hand", 15, 73), ("icub_two_hands", 25, 77)])
+def test_sizes_and_the_posture_alone_holds_the_start(experiment, params, constraints):
+    exp, opt = built(f"experiment={experiment}", "sim.duration=1.0")
+    p = exp.problem
+    assert exp.robot.nv == 17 and p.dimension == params
+    assert len(p.constraint_names) == constraints + 1  # + rollout_diverged
+    traj = p.simulate(opt.x0)  # x0: only the posture task active, holding q* = q0
+    np.testing.assert_allclose(traj.q, np.broadcast_to(p.rollout.q0, traj.q.shape), atol=1e-9)
+    assert p.evaluate(opt.x0).feasible
+
+
+def test_the_goals_lie_behind_the_wall_and_the_elbows_beyond_its_edges():
+    exp, _ = built("experiment=icub_two_hands")
+    wall = exp.scene["wall"]
+    lo, hi = wall.center - wall.half, wall.center + wall.half
+    for name in ("r_hand", "l_hand"):
+        goal = exp.problem.controller.tasks[[t.name for t in exp.problem.controller.tasks].index(name)].goal
+        assert goal[0] > hi[0] and lo[1] < goal[1] < hi[1] and lo[2] < goal[2] < hi[2]
+    tasks = {t.name: t for t in exp.problem.controller.tasks}
+    assert tasks["r_elbow"].goal[1] < lo[1] and tasks["l_elbow"].goal[1] > hi[1]
+
+
+def test_two_hand_fitness_is_eq_4_2(jaco):
+    f = MultiReachingFitness(jaco, [{"frame": "j2s6s200_end_effector", "goal": [0, 0, 0]},
+                                    {"frame": "j2s6s200_link_4", "goal": [0, 0, 1]}], eps_max=10.0, u_max=100.0)
+    pts = np.zeros((4, 2, 3))
+    pts[:, 0] = [1.0, 0.0, 0.0]  # 1 m from its goal, 4 steps: 4 m·steps
+    pts[:, 1] = [0.0, 0.0, 1.0]  # on its goal
+    tau = np.full((4, 6), 2.0)   # Σ u² = 96
+    traj = Trajectory(np.arange(4.0), np.zeros((4, 6)), np.zeros((4, 6)), tau, np.zeros((4, 1)), pts)
+    assert f.value(traj, pts) == pytest.approx(-0.5 * (0.4 + 0.0 + 0.96))
+    traj.status = "diverged"
+    assert f.value(traj, pts) == -1.5
+
+
+def test_cca_reaches_feasibility_from_a_random_start():
+    """The feasible-start phase: from a random (infeasible) point the incumbent's violation goes to 0."""
+    exp, opt = built("experiment=icub_one_hand", "optimizer=cca", "optimizer.x0=random", "seed=2", "sim.duration=2.0",
+                     "budget=150")
+    p = exp.problem
+    assert not p.evaluate(opt.x0).feasible
+    violations = []
+    while not opt.stop():
+        X = opt.ask()
+        evs = [p.evaluate(x) for x in X]
+        opt.tell(X, np.array([e.cost for e in evs]), np.array([e.g for e in evs]))
+        violations.append(opt.incumbent_violation)
+    assert violations[0] > 0 and violations[-1] == 0.0 and opt.result.feasible
+    assert all(b <= a for a, b in zip(violations, violations[1:]))  # the parent's violation never grows
+
+
+def test_safety_study_end_to_end(tmp_path):
+    out = tmp_path / "icub"
+    args = ["-m", "experiment=icub_one_hand,icub_two_hands", "optimizer=cca,cmaes_vc", "seed=1,2",
+            f"budget={BUDGET}", f"sim.duration={DURATION}", f"hydra.sweep.dir={out}"]
+    res = subprocess.run([sys.executable, "-m", "wbopt.run.app", *args], capture_output=True, text=True, timeout=900)
+    assert res.returncode == 0, res.stderr[-3000:]
+    res = subprocess.run([sys.executable, "-m", "wbopt.run.verify", str(out)], capture_output=True, text=True,
+                         timeout=600)
+    assert res.returncode == 0, res.stderr
+    assert "| icub_two_hands | RegularizedUF | cca | 2 | 78 | 0 |" in res.stdout
+    res = subprocess.run([sys.executable, str(ROOT / "analysis" / "icub_safety.py"), str(out)],
+                         capture_output=True, text=True, timeout=300)
+    assert res.returncode == 0, res.stderr
+    s = pd.read_csv(out / "icub_safety.csv").set_index(["experiment", "method"])
+    assert (s["runs"] == 2).all() and (s["source"] == "verify").all()
+    for e in ("icub_one_hand", "icub_two_hands"):  # cca from the feasible start never holds an infeasible point
+        assert s.loc[(e, "cca"), "runs_best_violates"] == 0 and s.loc[(e, "cca"), "runs_incumbent_ever_infeasible"] == 0
+        assert (out / f"{e}_fig_B.png").stat().st_size > 1000 and (out / f"{e}_best.png").stat().st_size > 1000
