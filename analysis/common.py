@@ -46,3 +46,16 @@ def markdown_section(title: str, header: list[str], rows: list[list[str]]) -> li
     """A '### title' line and a Markdown table."""
     return [f"### {title}", "", "| " + " | ".join(header) + " |", "|" + "---|" * len(header)] + \
         ["| " + " | ".join(r) + " |" for r in rows] + [""]
+
+
+def dir_and_out(doc: str, argv=None):
+    """(DIR, OUT) from `script DIR [--out OUT]`; OUT defaults to DIR and is created."""
+    import argparse
+
+    ap = argparse.ArgumentParser(description=doc.splitlines()[0])
+    ap.add_argument("dir", type=Path)
+    ap.add_argument("--out", type=Path, default=None)
+    args = ap.parse_args(argv)
+    out = args.out or args.dir
+    out.mkdir(parents=True, exist_ok=True)
+    return args.dir, out

@@ -14,7 +14,6 @@ torques of the best cca run). Writes icub_safety.csv.
 
 from __future__ import annotations
 
-import argparse
 import json
 import sys
 import warnings
@@ -25,7 +24,7 @@ import pandas as pd
 import yaml
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))  # run as a script
-from common import markdown_section, quartiles, save_csv, save_figure  # noqa: E402
+from common import dir_and_out, markdown_section, quartiles, save_csv, save_figure  # noqa: E402
 
 EXPERIMENTS = {"icub_one_hand": -1.0, "icub_two_hands": -1.5}  # experiment → fitness floor
 
@@ -136,15 +135,10 @@ def main(argv=None) -> int:
     import matplotlib
 
     matplotlib.use("Agg")
-    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("dir", type=Path)
-    ap.add_argument("--out", type=Path, default=None)
-    args = ap.parse_args(argv)
-    out = args.out or args.dir
-    out.mkdir(parents=True, exist_ok=True)
-    runs, curves = load(args.dir)
+    root, out = dir_and_out(__doc__, argv)
+    runs, curves = load(root)
     if runs.empty:
-        print(f"icub_safety: no finished iCub runs below {args.dir}", file=sys.stderr)
+        print(f"icub_safety: no finished iCub runs below {root}", file=sys.stderr)
         return 1
     summary = summarize(runs)
     save_csv(summary, out / "icub_safety.csv")

@@ -12,7 +12,6 @@ the optimizer's own time is a few ms per run). Writes lwr_table.csv and lwr_tabl
 
 from __future__ import annotations
 
-import argparse
 import json
 import sys
 from pathlib import Path
@@ -23,7 +22,7 @@ import yaml
 from scipy.stats import ks_2samp
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))  # run as a script
-from common import markdown_section, save_csv, save_figure  # noqa: E402
+from common import dir_and_out, markdown_section, save_csv, save_figure  # noqa: E402
 
 COLLISION = -1.0  # the thesis' fitness of a colliding solution
 CONTROLLERS = {"RegularizedUF": "uf", "GHC": "ghc"}
@@ -97,15 +96,10 @@ def plot(curves: dict, path: Path) -> None:
 
 
 def main(argv=None) -> int:
-    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("dir", type=Path)
-    ap.add_argument("--out", type=Path, default=None)
-    args = ap.parse_args(argv)
-    out = args.out or args.dir
-    out.mkdir(parents=True, exist_ok=True)
-    runs, curves = load(args.dir)
+    root, out = dir_and_out(__doc__, argv)
+    runs, curves = load(root)
     if runs.empty:
-        print(f"lwr_table: no finished lwr_table runs below {args.dir}", file=sys.stderr)
+        print(f"lwr_table: no finished lwr_table runs below {root}", file=sys.stderr)
         return 1
     summary, p = summarize(runs)
     save_csv(summary, out / "lwr_table.csv")

@@ -14,7 +14,6 @@ are the best feasible φ against evaluations.
 
 from __future__ import annotations
 
-import argparse
 import json
 import sys
 import warnings
@@ -24,7 +23,7 @@ import numpy as np
 import pandas as pd
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))  # run as a script
-from common import markdown_section, quartiles, save_csv, save_figure  # noqa: E402
+from common import dir_and_out, markdown_section, quartiles, save_csv, save_figure  # noqa: E402
 
 
 ROBOT_BENCHMARKS = ("rb1", "rb2")
@@ -127,15 +126,10 @@ def plot(curves: dict, path: Path) -> None:
 
 
 def main(argv=None) -> int:
-    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("dir", type=Path)
-    ap.add_argument("--out", type=Path, default=None)
-    args = ap.parse_args(argv)
-    out = args.out or args.dir
-    out.mkdir(parents=True, exist_ok=True)
-    runs, curves = load(args.dir)
+    root, out = dir_and_out(__doc__, argv)
+    runs, curves = load(root)
     if runs.empty:
-        print(f"study_381: no finished benchmark runs below {args.dir}", file=sys.stderr)
+        print(f"study_381: no finished benchmark runs below {root}", file=sys.stderr)
         return 1
     summary = summarize(runs)
     save_csv(summary, out / "study_381.csv")

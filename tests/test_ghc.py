@@ -27,7 +27,8 @@ def three_tasks(robot):
 
 def stacked(controller, q, v):
     controller.problem(q, v, 0.0, np.zeros(len(controller.priority_names)))
-    return controller._A.copy(), controller._b.copy(), controller._rows
+    st = controller.stack
+    return st.A.copy(), st.b.copy(), st.rows
 
 
 def test_priority_names_are_ordered_pairs(jaco):
@@ -86,7 +87,7 @@ def test_strict_two_task_hierarchy(jaco, rng):
     for _ in range(5):
         q, v = random_state(jaco, rng)
         tau = ghc.torque(q, v, 0.0, [0.0, 1.0])
-        A, b, _ = ghc._A, ghc._b, ghc._rows
+        A, b = ghc.stack.A, ghc.stack.b
         qdd = pin.aba(jaco.model, jaco.data, q, v, tau)
         J, b_ee, b_post = A[0:3], b[0:3], b[3:]
         pinv = np.linalg.pinv(J)
@@ -115,7 +116,7 @@ def test_qp_solution_satisfies_kkt_with_active_torque_limits(rng):
     grad = problem.P @ x + problem.q + problem.A.T @ sol.y + sol.z_box
     np.testing.assert_allclose(grad, 0.0, atol=1e-7)
     # H as documented: blockdiag(λ_τ I, J_jᵀJ_j + λ I), g = [0; −J_jᵀ b_j]
-    A, b = ghc._A, ghc._b
+    A, b = ghc.stack.A, ghc.stack.b
     np.testing.assert_allclose(problem.P[n:2 * n, n:2 * n], A[:3].T @ A[:3] + 1e-3 * np.eye(n), atol=1e-12)
     np.testing.assert_allclose(problem.q[2 * n:], -A[3:].T @ b[3:], atol=1e-12)
     # primal feasibility, dual sign and complementarity of the box

@@ -27,6 +27,7 @@ import numpy as np
 import qpsolvers
 
 from wbopt.controllers.ghc_kernel import generalized_projectors, ghc_qp
+from wbopt.controllers.task_stack import TaskStack
 from wbopt.errors import ConfigError
 from wbopt.tasks.base import update_kinematics
 
@@ -67,7 +68,7 @@ class GHC:
         k, n = len(self.tasks), robot.nv
         self._pairs = [(i, j) for i in range(k) for j in range(k) if j != i]
         self._alpha = np.zeros((k, k))
-        self._rows = None
+        self.stack = TaskStack(robot, self.tasks)  # the tasks' A, b, refilled every step
         self.lb = np.concatenate([-robot.effort, np.full(n * k, -np.inf)])
         self.ub = np.concatenate([robot.effort, np.full(n * k, np.inf)])
         self.last_solution = None  # qpsolvers Solution of the latest step (tests read its duals)
@@ -93,13 +94,9 @@ class GHC:
         """The QP at state (q, v) and the projectors P (k, n, n); kinematics updated here."""
         robot = self.robot
         update_kinematics(robot, q, v)
-        if self._rows is None:
-            self._layout(q, v, t)
-        A, b = self._A, self._b
-        for task, rows in self._slots:
-            A[rows], b[rows] = task.terms(robot, q, v, t)
-        P = generalized_projectors(A, self._rows, self.priority_matrix(alpha), self.tol)
-        H, g, E, e = ghc_qp(robot.data.M, robot.data.nle, A, b, self._rows, P, self.reg, self.reg_tau)
+        A, b, rows = self.stack.fill(q, v, t)
+        P = generalized_projectors(A, rows, self.priority_matrix(alpha), self.tol)
+        H, g, E, e = ghc_qp(robot.data.M, robot.data.nle, A, b, rows, P, self.reg, self.reg_tau)
         G = h = None
         if self.velocity_horizon is not None:
             Gv = np.zeros((robot.nv, H.shape[0]))
@@ -115,10 +112,3 @@ class GHC:
         if not solution.found:
             raise QPFailure(f"GHC QP ({self.solver}) found no solution")
         return solution.x[:self.robot.nv].copy()
-
-    def _layout(self, q, v, t) -> None:
-        dims = [len(task.terms(self.robot, q, v, t).b) for task in self.tasks]
-        self._rows = np.cumsum([0] + dims).astype(np.int64)
-        self._A = np.empty((self._rows[-1], self.robot.nv))
-        self._b = np.empty(self._rows[-1])
-        self._slots = [(task, slice(self._rows[i], self._rows[i + 1])) for i, task in enumerate(self.tasks)]

@@ -24,6 +24,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from wbopt.controllers.task_stack import TaskStack
 from wbopt.controllers.uf_kernel import combine_torque
 from wbopt.errors import ConfigError
 from wbopt.tasks.base import update_kinematics
@@ -78,7 +79,7 @@ class RegularizedUF:
                 raise ConfigError("controller.damping", d, "damping (1/λ) must be finite and >= 0")
         self._metric_codes = np.array([METRICS.index(m) for m in self.metrics], dtype=np.int64)
         self._damping = np.array(self.damping)
-        self._rows = None  # row offsets of each task in the stacked A, b (set at first call)
+        self.stack = TaskStack(robot, self.tasks)  # the tasks' A, b, refilled every step
 
     @property
     def task_names(self) -> list[str]:
@@ -91,21 +92,8 @@ class RegularizedUF:
 
     def torque(self, q: np.ndarray, v: np.ndarray, t: float, alpha: np.ndarray) -> np.ndarray:
         """Eq. 3.9 plus compensation: τ = F − k_v M q̇ + Σ α_i u_i (compiled combination)."""
-        robot = self.robot
-        update_kinematics(robot, q, v)
-        if self._rows is None:
-            self._layout(q, v, t)
-        A, b = self._A, self._b
-        for task, rows in self._slots:
-            A[rows], b[rows] = task.terms(robot, q, v, t)
-        data = robot.data
-        return combine_torque(data.M, data.nle, v, A, b, self._rows, self._metric_codes, self._damping,
+        update_kinematics(self.robot, q, v)
+        A, b, rows = self.stack.fill(q, v, t)
+        data = self.robot.data
+        return combine_torque(data.M, data.nle, v, A, b, rows, self._metric_codes, self._damping,
                               alpha, self.joint_damping)
-
-    def _layout(self, q, v, t) -> None:
-        """Row blocks of each task in the stacked A, b (sized from the tasks' first output)."""
-        dims = [len(task.terms(self.robot, q, v, t).b) for task in self.tasks]
-        self._rows = np.cumsum([0] + dims).astype(np.int64)
-        self._A = np.empty((self._rows[-1], self.robot.nv))
-        self._b = np.empty(self._rows[-1])
-        self._slots = [(task, slice(self._rows[i], self._rows[i + 1])) for i, task in enumerate(self.tasks)]

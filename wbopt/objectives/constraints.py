@@ -26,6 +26,13 @@ class JointPositionLimits:
         return np.column_stack([lo, hi]).reshape(-1)
 
 
+def _two_sided(signal: np.ndarray, bound: np.ndarray) -> np.ndarray:
+    """max_t (−bound − x_t) and max_t (x_t − bound) per joint, interleaved."""
+    lo = np.max(-bound - signal, axis=0)
+    hi = np.max(signal - bound, axis=0)
+    return np.column_stack([lo, hi]).reshape(-1)
+
+
 class TorqueLimits:
     """Two per joint: max_t (−τ_max − τ_t) and max_t (τ_t − τ_max), N m."""
 
@@ -36,11 +43,7 @@ class TorqueLimits:
         self.names = [f"{j}_{side}" for j in robot.joint_names for side in ("taumin", "taumax")]
 
     def values(self, traj) -> np.ndarray:
-        if len(traj.tau) == 0:
-            return np.zeros(len(self.names))
-        lo = np.max(-self.effort - traj.tau, axis=0)
-        hi = np.max(traj.tau - self.effort, axis=0)
-        return np.column_stack([lo, hi]).reshape(-1)
+        return _two_sided(traj.tau, self.effort) if len(traj.tau) else np.zeros(len(self.names))
 
 
 class JointVelocityLimits:
@@ -55,11 +58,7 @@ class JointVelocityLimits:
         self.names = [f"{j}_{side}" for j in robot.joint_names for side in ("vmin", "vmax")]
 
     def values(self, traj) -> np.ndarray:
-        if len(traj.v) == 0:
-            return np.zeros(len(self.names))
-        lo = np.max(-self.velocity - traj.v, axis=0)
-        hi = np.max(traj.v - self.velocity, axis=0)
-        return np.column_stack([lo, hi]).reshape(-1)
+        return _two_sided(traj.v, self.velocity) if len(traj.v) else np.zeros(len(self.names))
 
 
 class ObstacleDistance:
