@@ -59,3 +59,19 @@ def dir_and_out(doc: str, argv=None):
     out = args.out or args.dir
     out.mkdir(parents=True, exist_ok=True)
     return args.dir, out
+
+
+def finished_runs(root: Path):
+    """Each finished run folder below root: (folder, its config.yaml, best.json, evaluations table)."""
+    import json
+
+    import pandas as pd
+    import yaml
+
+    for status_path in sorted(Path(root).rglob("status.json")):
+        folder = status_path.parent
+        if json.loads(status_path.read_text()).get("status") != "done":
+            continue
+        cfg = yaml.safe_load((folder / "config.yaml").read_text())
+        best = json.loads((folder / "best.json").read_text())
+        yield folder, cfg, best, pd.read_parquet(folder / "evaluations.parquet")

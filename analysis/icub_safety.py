@@ -14,17 +14,15 @@ torques of the best cca run). Writes icub_safety.csv.
 
 from __future__ import annotations
 
-import json
 import sys
 import warnings
 from pathlib import Path
 
 import numpy as np
 import pandas as pd
-import yaml
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))  # run as a script
-from common import dir_and_out, markdown_section, quartiles, save_csv, save_figure  # noqa: E402
+from common import dir_and_out, finished_runs, markdown_section, quartiles, save_csv, save_figure  # noqa: E402
 
 EXPERIMENTS = {"icub_one_hand": -1.0, "icub_two_hands": -1.5}  # experiment → fitness floor
 
@@ -35,16 +33,10 @@ def load(root: Path) -> tuple[pd.DataFrame, dict]:
         v = pd.read_csv(root / "verify.csv")
         verified = {Path(f).name: int(n) for f, n in zip(v["folder"], v["violated"])}
     rows, curves = [], {}
-    for status_path in sorted(root.rglob("status.json")):
-        folder = status_path.parent
-        if json.loads(status_path.read_text()).get("status") != "done":
-            continue
-        cfg = yaml.safe_load((folder / "config.yaml").read_text())
+    for folder, cfg, best, ev in finished_runs(root):
         exp = cfg.get("experiment_name")
         if exp not in EXPERIMENTS:
             continue
-        ev = pd.read_parquet(folder / "evaluations.parquet")
-        best = json.loads((folder / "best.json").read_text())
         violated = verified.get(folder.name, sum(g > 0 for g in best["constraints"].values()))
         method, floor = cfg["optimizer"]["name"], EXPERIMENTS[exp]
         rows.append({"experiment": exp, "method": method, "seed": int(cfg["seed"]), "folder": str(folder),

@@ -12,17 +12,15 @@ the optimizer's own time is a few ms per run). Writes lwr_table.csv and lwr_tabl
 
 from __future__ import annotations
 
-import json
 import sys
 from pathlib import Path
 
 import numpy as np
 import pandas as pd
-import yaml
 from scipy.stats import ks_2samp
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))  # run as a script
-from common import dir_and_out, markdown_section, save_csv, save_figure  # noqa: E402
+from common import dir_and_out, finished_runs, markdown_section, save_csv, save_figure  # noqa: E402
 
 COLLISION = -1.0  # the thesis' fitness of a colliding solution
 CONTROLLERS = {"RegularizedUF": "uf", "GHC": "ghc"}
@@ -31,16 +29,10 @@ THESIS = {"uf": "−0.0373 ± 0.0320, 90 %, 3.7e3 ± 2.4e2 s", "ghc": "−0.0735
 
 def load(root: Path) -> tuple[pd.DataFrame, dict]:
     rows, curves = [], {}
-    for status_path in sorted(root.rglob("status.json")):
-        folder = status_path.parent
-        if json.loads(status_path.read_text()).get("status") != "done":
-            continue
-        cfg = yaml.safe_load((folder / "config.yaml").read_text())
+    for folder, cfg, best, ev in finished_runs(root):
         if cfg.get("experiment_name") != "lwr_table":
             continue
         controller = CONTROLLERS.get(cfg["controller"]["_target_"].rsplit(".", 1)[-1], cfg["controller"]["_target_"])
-        best = json.loads((folder / "best.json").read_text())
-        ev = pd.read_parquet(folder / "evaluations.parquet")
         final = best["fitness"] if best["feasible"] else COLLISION
         rows.append({"controller": controller, "seed": int(ev["seed"].iloc[0]), "final_fitness": final,
                      "collision_free": bool(best["feasible"]), "evaluations": len(ev),

@@ -14,7 +14,6 @@ are the best feasible φ against evaluations.
 
 from __future__ import annotations
 
-import json
 import sys
 import warnings
 from pathlib import Path
@@ -23,7 +22,7 @@ import numpy as np
 import pandas as pd
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))  # run as a script
-from common import dir_and_out, markdown_section, quartiles, save_csv, save_figure  # noqa: E402
+from common import dir_and_out, finished_runs, markdown_section, quartiles, save_csv, save_figure  # noqa: E402
 
 
 ROBOT_BENCHMARKS = ("rb1", "rb2")
@@ -38,12 +37,7 @@ def settling_time(best_f: np.ndarray, tol: float = 0.025) -> int:
 
 def load(root: Path) -> tuple[pd.DataFrame, dict]:
     rows, curves = [], {}
-    for status_path in sorted(root.rglob("status.json")):
-        folder = status_path.parent
-        if json.loads(status_path.read_text()).get("status") != "done":
-            continue
-        best = json.loads((folder / "best.json").read_text())
-        ev = pd.read_parquet(folder / "evaluations.parquet")
+    for _, _, best, ev in finished_runs(root):
         exp, method = ev["experiment"].iloc[0], ev["method"].iloc[0]
         analytic = "f_star" in best
         if not analytic and exp not in ROBOT_BENCHMARKS:
