@@ -39,7 +39,7 @@ class QPFailure(RuntimeError):
 
 
 class GHC:
-    """τ from the GHC QP for the given tasks; `priorities(α)` maps the k(k−1) inputs to a matrix."""
+    """τ from the GHC QP for the given tasks; `priority_matrix(α)` maps the k(k−1) inputs to α_ij."""
 
     def __init__(self, robot, tasks, regularization: float = 0.01, gram_schmidt_tol: float = 0.002,
                  solver: str = "daqp", velocity_horizon: float | None = None,
