@@ -74,10 +74,6 @@ class GHC:
         self.last_solution = None  # qpsolvers Solution of the latest step (tests read its duals)
 
     @property
-    def task_names(self) -> list[str]:
-        return [t.name for t in self.tasks]
-
-    @property
     def priority_names(self) -> list[str]:
         """α_ij as '<task i>_under_<task j>': how far task i is projected into j's null space."""
         return [f"{self.tasks[i].name}_under_{self.tasks[j].name}" for i, j in self._pairs]

@@ -34,12 +34,19 @@ class ReachingFitness:
         self.goal, self.eps_max, self.u_max, self.effort = g, float(eps_max), float(u_max), effort
         self.points = [WatchPoint(frame)]
 
-    def terms(self, traj, points: np.ndarray) -> tuple[float, float]:
-        """(tracking error Σ‖p − p*‖ in m·steps, effort U: Σ‖u‖² in N²m² or max ‖u‖_∞ in N m)."""
-        err = float(np.sum(np.linalg.norm(points[:, 0] - self.goal, axis=1)))
+    def tracking_error(self, points: np.ndarray) -> float:
+        """Σ_t ‖p_t − p*‖ (m·steps) of the frame's positions `points` (T, 3)."""
+        return float(np.sum(np.linalg.norm(points - self.goal, axis=1)))
+
+    def effort_of(self, traj) -> float:
+        """U: Σ‖u‖² (N²m²) or max ‖u‖_∞ (N m) of the commanded torques."""
         if self.effort == "max_abs":
-            return err, float(np.max(np.abs(traj.tau))) if traj.tau.size else 0.0
-        return err, float(np.sum(traj.tau ** 2))
+            return float(np.max(np.abs(traj.tau))) if traj.tau.size else 0.0
+        return float(np.sum(traj.tau ** 2))
+
+    def terms(self, traj, points: np.ndarray) -> tuple[float, float]:
+        """(tracking error Σ‖p − p*‖ in m·steps, effort U)."""
+        return self.tracking_error(points[:, 0]), self.effort_of(traj)
 
     def value(self, traj, points: np.ndarray) -> float:
         if not traj.ok:
@@ -67,7 +74,6 @@ class MultiReachingFitness:
     def value(self, traj, points: np.ndarray) -> float:
         if not traj.ok:
             return -0.5 * (len(self.parts) + 1)
-        first = self.parts[0]
-        errors = [p.terms(traj, points[:, k:k + 1])[0] for k, p in enumerate(self.parts)]
-        _, effort = first.terms(traj, points[:, :1])
-        return -0.5 * (sum(min(1.0, e / first.eps_max) for e in errors) + min(1.0, effort / first.u_max))
+        first = self.parts[0]  # all parts share ε_max, u_max and the effort measure
+        tracking = sum(min(1.0, p.tracking_error(points[:, k]) / first.eps_max) for k, p in enumerate(self.parts))
+        return -0.5 * (tracking + min(1.0, first.effort_of(traj) / first.u_max))

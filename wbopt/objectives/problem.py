@@ -65,7 +65,10 @@ class RolloutProblem:
         return self.rollout.run(self.controller, alpha, self.watch)
 
     def evaluate(self, x) -> Evaluation:
-        traj = self.simulate(x)
+        return self.assess(self.simulate(x))
+
+    def assess(self, traj) -> Evaluation:
+        """Fitness and constraints of a simulated trajectory."""
         k = len(self.fitness.points)
         phi = self.fitness.value(traj, traj.points[:, :k])
         g = self.constraints.values(traj, offset=k)

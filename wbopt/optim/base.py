@@ -88,12 +88,9 @@ class Optimizer(ABC):
         """Σ_j max(0, g_j) of the solution the method holds as its current one.
 
         By default that is `result` (best feasible, else least violating); the (1+1)
-        methods report their parent and the pycma strategies the best-ranked candidate of
-        the latest generation, which under a penalty may be infeasible.
+        methods override it with their parent and the pycma strategies with the best-ranked
+        candidate of the latest generation, which under a penalty may be infeasible.
         """
-        own = getattr(self, "_incumbent_violation", None)
-        if own is not None:
-            return own
         g = self.result.g
         return float(np.sum(np.maximum(g, 0.0))) if g is not None else float("nan")
 

@@ -125,7 +125,11 @@ class OnePlusOneCMA(Optimizer):
             self._success(y, cost) if cost <= self.f else self._failure(cost)
             self._step_size()
         self.trace.append({"incumbent_feasible": self.parent_feasible, "sigma": self.sigma})
-        self._incumbent_violation = 0.0 if self.parent_feasible else self.f  # f is Σ violation then
+
+    @property
+    def incumbent_violation(self) -> float:
+        """Σ max(0, g) of the parent: 0 once feasible, else its f (the total violation then)."""
+        return 0.0 if self.parent_feasible else self.f
 
     @property
     def incumbent(self) -> tuple[np.ndarray, float, bool]:

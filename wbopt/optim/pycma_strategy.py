@@ -36,6 +36,12 @@ class PycmaStrategy(Optimizer):
             opts["popsize"] = int(popsize)
         self.es = cma.CMAEvolutionStrategy(self.x0.tolist(), self.sigma0, opts)
         self._asked = None
+        self._incumbent_violation = None  # of the best-ranked candidate of the latest generation
+
+    @property
+    def incumbent_violation(self) -> float:
+        """Σ max(0, g) of the latest generation's best-ranked candidate (under a penalty it may violate)."""
+        return super().incumbent_violation if self._incumbent_violation is None else self._incumbent_violation
 
     @property
     def popsize(self) -> int:

@@ -131,7 +131,9 @@ def _write_results(cfg, out_dir: Path, problem, opt, rows: list) -> None:
     write_table(df, out_dir / "evaluations")
     names = problem.constraint_names
     res = opt.result  # best feasible, or the least violating if none was feasible
-    ev = problem.evaluate(res.x)  # re-simulated: the tables do not just trust the log
+    rollout = isinstance(problem, RolloutProblem)
+    traj = problem.simulate(res.x) if rollout else None  # re-simulated: the tables do not just trust the log
+    ev = problem.assess(traj) if rollout else problem.evaluate(res.x)
     best = {"parameters": res.x.tolist(), "parameter_names": problem.parameter_names(),
             "optimizer_found_feasible": res.feasible, **_evaluation_dict(ev, names), **problem.report(ev)}
     write_json(out_dir / "best.json", best)
@@ -146,16 +148,15 @@ def _write_results(cfg, out_dir: Path, problem, opt, rows: list) -> None:
     from wbopt.run.plots import convergence_plot, rollout_plot  # matplotlib only when writing results
 
     convergence_plot(df, out_dir / "convergence.png", baseline=baseline)
-    if isinstance(problem, RolloutProblem):
-        traj = trajectory_table(problem, res.x)
-        write_table(traj, out_dir / "best_trajectory")
-        rollout_plot(traj, out_dir / "best_rollout.png", title=f"{cfg.experiment_name}, {cfg.optimizer.name}, "
+    if rollout:
+        table = trajectory_table(problem, traj)
+        write_table(table, out_dir / "best_trajectory")
+        rollout_plot(table, out_dir / "best_rollout.png", title=f"{cfg.experiment_name}, {cfg.optimizer.name}, "
                      f"seed {cfg.seed}: best φ = {best['fitness']:.4f}")
 
 
-def trajectory_table(problem, x) -> pd.DataFrame:
-    """Per control step of the re-simulated solution x: t (s), α_i, q (deg), τ (N m), goal distance (m)."""
-    tr = problem.simulate(x)
+def trajectory_table(problem, tr) -> pd.DataFrame:
+    """Per control step of a simulated trajectory: t (s), α_i, q (deg), τ (N m), goal distance (m)."""
     robot = problem.rollout.robot
     cols = {"t": tr.t}
     cols.update({f"alpha_{n}": tr.alpha[:, i] for i, n in enumerate(problem.controller.priority_names)})

@@ -29,8 +29,7 @@ from wbopt.run.build import build_experiment
 from wbopt.run.tables import atomic_write
 
 
-def verify_run(folder: Path, tol: float = 0.0) -> dict:
-    cfg = OmegaConf.load(folder / "config.yaml")
+def verify_run(folder: Path, cfg, tol: float = 0.0) -> dict:
     best = json.loads((folder / "best.json").read_text())
     problem = build_experiment(cfg).problem
     x = np.asarray(best["parameters"], dtype=float)
@@ -62,11 +61,12 @@ def main(argv=None) -> int:
     args = ap.parse_args(argv)
     folders = [p.parent for p in sorted(args.dir.rglob("status.json"))
                if json.loads(p.read_text()).get("status") == "done" and (p.parent / "best.json").exists()]
-    folders = [f for f in folders if OmegaConf.load(f / "config.yaml").get("problem") is None]  # robots only
-    if not folders:
+    configs = {f: OmegaConf.load(f / "config.yaml") for f in folders}
+    robots = [f for f in folders if configs[f].get("problem") is None]  # analytic problems have no rollout
+    if not robots:
         print(f"verify: no finished robot runs below {args.dir}", file=sys.stderr)
         return 2
-    rows = pd.DataFrame([verify_run(f, args.tol) for f in folders])
+    rows = pd.DataFrame([verify_run(f, configs[f], args.tol) for f in robots])
     out = args.out or args.dir / "verify.csv"
     atomic_write(out, lambda tmp: rows.to_csv(tmp, index=False))
     print(summary(rows))

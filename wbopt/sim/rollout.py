@@ -99,11 +99,8 @@ class Rollout:
 
     def watch_ids(self, watch: list[WatchPoint]) -> list[tuple[int, np.ndarray]]:
         """(parent joint id, point in the joint's frame) for each watch point."""
-        out = []
-        for w in watch:
-            frame = self.robot.model.frames[self.robot.frame_id(w.frame, key="watch point frame")]
-            out.append((frame.parentJoint, frame.placement.act(np.asarray(w.offset, dtype=float))))
-        return out
+        robot = self.robot
+        return [robot.points.point(robot.frame_id(w.frame, key="watch point frame"), w.offset) for w in watch]
 
     def _euler_step(self, q, v, tau):
         return _euler(q, v, pin.aba(self.robot.model, self.robot.data, q, v, tau), self.dt)

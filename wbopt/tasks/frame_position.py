@@ -25,9 +25,6 @@ class FramePositionTask(Task):
         self.goal = goal_arr
         self.slot = robot.points.register(self.frame_id)  # the frame's origin, computed every step
 
-    def position(self, robot) -> np.ndarray:
-        return robot.points.position[self.slot]
-
     def jacobian(self, robot, q: np.ndarray) -> np.ndarray:
         return robot.points.jacobian[self.slot]
 
