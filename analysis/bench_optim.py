@@ -41,10 +41,8 @@ def main() -> None:
     ap.add_argument("--evals", type=int, default=3000)
     ap.add_argument("--repeats", type=int, default=5)
     args = ap.parse_args()
-    for name, cls in REGISTRY.items():
-        if name == "handtuned":
-            continue
-        runs = [overhead_us(cls, args.n, args.evals, seed) for seed in range(1, args.repeats + 1)]
+    for name in REGISTRY.methods():
+        runs = [overhead_us(REGISTRY[name].cls, args.n, args.evals, seed) for seed in range(1, args.repeats + 1)]
         print(json.dumps({"method": name, "n": args.n, "evaluations": args.evals,
                           "us_per_ask_tell": round(statistics.median(runs), 2)}))
 

@@ -29,10 +29,16 @@ sim:
   q0_deg: ???        # start configuration, degrees, at rest
 
 hydra:
+  # One folder per run, named by what was run: <experiment>/<controller>-<optimizer>-seed<k>
+  # (analytic problems: <optimizer>-seed<k>), then ",key=value,..." for any other override, so
+  # that sweeps into the same folder never collide and a rerun resumes its own folders.
   run:
-    dir: runs/${experiment_name}/${optimizer.name}_seed${seed}
+    dir: runs/${experiment_name}/${wbopt_run_name:${hydra:runtime.choices.controller},${oc.select:problem,null},${optimizer.name},${seed}}${wbopt_suffix:${hydra.job.override_dirname}}
   sweep:
-    dir: runs/${experiment_name}/sweep
-    subdir: ${optimizer.name}_seed${seed}_${hydra.job.num}
+    dir: runs
+    subdir: ${experiment_name}/${wbopt_run_name:${hydra:runtime.choices.controller},${oc.select:problem,null},${optimizer.name},${seed}}${wbopt_suffix:${hydra.job.override_dirname}}
   job:
     chdir: false
+    config:
+      override_dirname:
+        exclude_keys: [experiment, controller, optimizer, seed]

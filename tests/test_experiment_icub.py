@@ -25,13 +25,14 @@ def built(*overrides):
 
 @pytest.mark.parametrize("experiment, params, constraints", [("icub_one_hand", 15, 75), ("icub_two_hands", 25, 81)])
 def test_sizes_and_the_posture_alone_holds_the_start(experiment, params, constraints):
-    exp, opt = built(f"experiment={experiment}", "sim.duration=1.0")
+    exp, _ = built(f"experiment={experiment}", "sim.duration=1.0")
     p = exp.problem
     assert exp.robot.nv == 17 and p.dimension == params
     assert len(p.constraint_names) == constraints + 1  # + rollout_diverged
-    traj = p.simulate(opt.x0)  # x0: only the posture task active, holding q* = q0
+    posture_only = np.r_[np.zeros(params - 5), np.full(5, 12.0)]  # the posture task is the last
+    traj = p.simulate(posture_only)  # it holds q* = q0
     np.testing.assert_allclose(traj.q, np.broadcast_to(p.rollout.q0, traj.q.shape), atol=1e-9)
-    assert p.evaluate(opt.x0).feasible
+    assert p.evaluate(posture_only).feasible
 
 
 def test_the_goals_lie_behind_the_wall_and_the_elbows_beyond_its_edges():
@@ -60,8 +61,8 @@ def test_two_hand_fitness_is_eq_4_2(jaco):
 
 def test_cca_reaches_feasibility_from_a_random_start():
     """The feasible-start phase: from a random (infeasible) point the incumbent's violation goes to 0."""
-    exp, opt = built("experiment=icub_one_hand", "optimizer=cca", "optimizer.x0=random", "seed=2", "sim.duration=2.0",
-                     "budget=150")
+    exp, opt = built("experiment=icub_one_hand", "optimizer=cca", "optimizer.x0=random", "optimizer.restarts=1",
+                     "seed=2", "sim.duration=2.0", "budget=150")
     p = exp.problem
     assert not p.evaluate(opt.x0).feasible
     violations = []
@@ -77,6 +78,7 @@ def test_cca_reaches_feasibility_from_a_random_start():
 def test_safety_study_end_to_end(tmp_path):
     out = tmp_path / "icub"
     args = ["-m", "experiment=icub_one_hand,icub_two_hands", "optimizer=cca,cmaes_vc", "seed=1,2",
+            "optimizer.x0=lower", "optimizer.restarts=1",  # all priorities 0: a feasible start (gravity compensation)
             f"budget={BUDGET}", f"sim.duration={DURATION}", f"hydra.sweep.dir={out}"]
     res = subprocess.run([sys.executable, "-m", "wbopt.run.app", *args], capture_output=True, text=True, timeout=900)
     assert res.returncode == 0, res.stderr[-3000:]

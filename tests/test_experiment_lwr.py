@@ -9,6 +9,8 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 import pytest
+import yaml
+from scipy.stats import ks_2samp
 
 from tests.conftest import compose_config
 from wbopt.objectives import JointVelocityLimits, ReachingFitness
@@ -119,7 +121,13 @@ def test_lwr_table_study_end_to_end(tmp_path):
     s = pd.read_csv(tmp_path / "lwr_table.csv").set_index("controller")
     assert list(s.index) == ["ghc", "uf"] and (s["runs"] == 2).all()
     assert ((s["fitness_mean"] >= -1) & (s["fitness_mean"] <= 0)).all()
-    assert 0.0 <= s["ks_p_value"].iloc[0] <= 1.0
+    finals = {c: [] for c in ("uf", "ghc")}  # recomputed from the run folders: φ of the best, -1 if it collides
+    for best_path in out.rglob("best.json"):
+        best = json.loads(best_path.read_text())
+        controller = "ghc" if "ghc" in yaml.safe_load((best_path.parent / "config.yaml").read_text())["controller"]["_target_"].lower() else "uf"
+        finals[controller].append(best["fitness"] if best["feasible"] else -1.0)
+    assert s.loc["uf", "fitness_mean"] == pytest.approx(np.mean(finals["uf"]), abs=1e-12)
+    assert s["ks_p_value"].iloc[0] == pytest.approx(ks_2samp(finals["uf"], finals["ghc"]).pvalue, abs=1e-12)
     assert "Kolmogorov" in res.stdout and (tmp_path / "lwr_table.png").stat().st_size > 1000
 
 

@@ -26,27 +26,20 @@ def run(opt, fun=sphere_with_halfspace, check=None):
 
 
 def make(name, x0, seed=3, budget=3000, **kw):
-    cls = REGISTRY[name]
+    cls = REGISTRY[name].cls
     if cls is CMAESDeathPenalty:
         kw.setdefault("death_cost", 1e6)
     return cls(N, x0, 0.1, (LO, HI), seed, budget, **kw)
 
 
-# Tolerances on f − f* after 3000 evaluations. The (1+1)-CMA-ES that only rejects infeasible
-# candidates stalls on the active constraint (the failure Arnold & Hansen's CCA was made for).
-# Penalty methods rank slightly infeasible points well, so their best *feasible* point lags;
-# the adaptive penalty also penalizes g ∈ [−ε, 0] (ε-normalized constraints, §3.6.2).
-TOLERANCE = {"cca": 1e-6, "cmaes": 1e-6, "oneplusone": 2e-3, "cmaes_vc": 5e-4, "cmaes_ac": 3e-3,
-             "pycma_al": 1e-6, "slsqp": 1e-6}
-DETERMINISTIC = {"slsqp", "handtuned"}  # no random draws: the seed changes nothing
-
-
-@pytest.mark.parametrize("name", [n for n in REGISTRY if n != "handtuned"])
+@pytest.mark.parametrize("name", REGISTRY.methods())
 def test_reaches_known_optimum_feasibly(name):
+    tolerance = REGISTRY[name].halfspace_tolerance  # stated in the registry, with why
+    assert tolerance > 0
     res = run(make(name, np.full(N, 2.0)))
     assert res.feasible and res.x[0] >= 1.0
-    assert 1.0 <= res.cost <= 1.0 + TOLERANCE[name]
-    np.testing.assert_allclose(res.x, np.eye(N)[0], atol=np.sqrt(TOLERANCE[name]) * 2)
+    assert 1.0 <= res.cost <= 1.0 + tolerance
+    np.testing.assert_allclose(res.x, np.eye(N)[0], atol=np.sqrt(tolerance) * 2)
 
 
 def test_cca_beats_rejection_on_an_active_constraint():
@@ -67,7 +60,7 @@ def test_identical_seeds_identical_histories(name):
         return np.vstack(xs)
 
     np.testing.assert_array_equal(history(5), history(5))
-    if name not in DETERMINISTIC:
+    if not REGISTRY[name].deterministic:
         assert not np.array_equal(history(5), history(6))
 
 
@@ -181,3 +174,35 @@ def test_cca_active_update_fires_only_below_the_fifth_order_ancestor():
     assert not np.array_equal(opt.A, A)
     # the variance along the rejected step shrinks: ‖A⁻¹(Az)‖ grows
     assert np.linalg.norm(np.linalg.solve(opt.A, Az)) > np.linalg.norm(np.linalg.solve(A, Az))
+
+
+def test_every_optimizer_yaml_is_its_registered_class_and_back():
+    from pathlib import Path
+
+    import yaml
+
+    conf = Path(__file__).resolve().parents[1] / "conf" / "optimizer"
+    names = {}
+    for path in conf.glob("*.yaml"):
+        node = yaml.safe_load(path.read_text())
+        assert node["name"] == path.stem
+        names[node["name"]] = node["make"]["_target_"]
+    assert set(names) == set(REGISTRY)
+    for name, target in names.items():
+        REGISTRY.check_config_name(name, target)  # raises on a mismatch
+    assert REGISTRY.methods() == [n for n in REGISTRY if n != "handtuned"] and REGISTRY["handtuned"].baseline
+
+
+def test_a_taken_name_is_refused():
+    from wbopt.errors import ConfigError
+
+    with pytest.raises(ConfigError) as err:
+        REGISTRY.register("cca", CMAESDeathPenalty)
+    assert str(err.value) == "optimizer.name='cca': already registered to wbopt.optim.cca.OnePlusOneCCA"
+    with pytest.raises(ConfigError) as err:
+        REGISTRY.check_config_name("cca", "mypkg.MyOptimizer")
+    assert str(err.value) == ("optimizer.name='cca': already registered to wbopt.optim.cca.OnePlusOneCCA, "
+                              "not mypkg.MyOptimizer")
+    with pytest.raises(ConfigError) as err:
+        REGISTRY.method("handtuned")
+    assert str(err.value).startswith("method='handtuned': expected one of ['cca', 'cmaes'")

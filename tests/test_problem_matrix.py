@@ -17,7 +17,7 @@ TOL = {
     "schwefel240": {"cca": 1e-9, "cmaes": 5e-3, "cmaes_vc": 2e-2, "cmaes_ac": 5e-3, "oneplusone": 0.3,
                     "slsqp": 0.1, "pycma_al": 5e-3},
 }
-CASES = [(p, m) for p in TOL for m in REGISTRY if m != "handtuned"]
+CASES = [(p, m) for p in TOL for m in REGISTRY.methods()]
 
 
 @pytest.mark.parametrize("problem,method", CASES)

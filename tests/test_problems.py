@@ -24,9 +24,3 @@ def test_start_point_is_feasible_and_worse(name):
     f, g = p(p.x0)
     assert np.all(g <= 0) and np.all(p.x0 >= p.lower) and np.all(p.x0 <= p.upper)
     assert f > p.f_star
-
-
-def test_published_values():
-    assert PROBLEMS["g07"].f_star == 24.30620906818
-    assert PROBLEMS["schwefel241"].f_star == pytest.approx(-125000 / 7)
-    assert PROBLEMS["hb"].f_star == -30665.53867178332

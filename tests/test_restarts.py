@@ -44,7 +44,7 @@ def test_budgets_sum_to_the_run_budget(budget, k, schedule, expected):
 
 @pytest.mark.parametrize("name", ["cca", "cmaes", "oneplusone"])
 def test_each_restart_runs_its_budget_from_its_own_start(name):
-    make = partial(REGISTRY[name], sigma0=0.1)
+    make = partial(REGISTRY[name].cls, sigma0=0.1)
     opt = Restarts(N, np.full(N, -3.0), (LO, HI), 5, 400, make, restarts=4)
     asked = drive(opt)
     counts = np.bincount([r for r, X in asked for _ in X])
@@ -58,8 +58,8 @@ def test_each_restart_runs_its_budget_from_its_own_start(name):
 def test_best_feasible_over_restarts_is_kept():
     """From the bad well a (1+1) run stays there; a random restart finds the good one, and the
     result is the best feasible of all restarts, not the last restart's."""
-    make = partial(REGISTRY["cca"], sigma0=0.05)
-    single = REGISTRY["cca"](N, np.full(N, -3.0), 0.05, (LO, HI), 5, 600)
+    make = partial(REGISTRY["cca"].cls, sigma0=0.05)
+    single = REGISTRY["cca"].cls(N, np.full(N, -3.0), 0.05, (LO, HI), 5, 600)
     drive(single)
     assert single.result.cost > 0.9  # stuck in the bad well
     opt = Restarts(N, np.full(N, -3.0), (LO, HI), 5, 600, make, restarts=6, schedule="split")
@@ -69,7 +69,7 @@ def test_best_feasible_over_restarts_is_kept():
 
 
 def test_restarts_are_deterministic():
-    make = partial(REGISTRY["cca"], sigma0=0.1)
+    make = partial(REGISTRY["cca"].cls, sigma0=0.1)
     a, b = (drive(Restarts(N, np.zeros(N), (LO, HI), 9, 120, make, restarts=3)) for _ in range(2))
     for (ra, Xa), (rb, Xb) in zip(a, b):
         assert ra == rb
@@ -84,7 +84,7 @@ def test_restarts_are_deterministic():
 ])
 def test_bad_restart_settings(kw, msg):
     with pytest.raises(ConfigError) as err:
-        Restarts(N, np.zeros(N), (LO, HI), 1, 50, partial(REGISTRY["cca"], sigma0=0.1), **kw)
+        Restarts(N, np.zeros(N), (LO, HI), 1, 50, partial(REGISTRY["cca"].cls, sigma0=0.1), **kw)
     assert str(err.value) == msg
 
 

@@ -70,6 +70,19 @@ def test_controller_exception_is_a_failed_rollout(jaco):
     assert len(traj.t) == len(traj.q) == len(traj.points) == 6  # t = 0 … 0.05 s recorded, then it raised
 
 
+class Buggy:
+    priority_names = ["a"]
+
+    def torque(self, q, v, t, alpha):
+        return q[:3] + v  # a shape bug: not a numerical failure
+
+
+def test_a_programming_error_in_a_controller_is_raised_not_recorded(jaco):
+    ro = Rollout(jaco, Q0, dt=0.01, duration=1.0)
+    with pytest.raises(ValueError, match="operands could not be broadcast"):
+        ro.run(Buggy(), np.zeros((ro.steps, 1)))
+
+
 @pytest.mark.parametrize("kw,msg", [
     ({"dt": 0}, "sim.dt=0: must be a positive number of seconds"),
     ({"duration": -1.0}, "sim.duration=-1.0: must be a positive number of seconds"),

@@ -63,3 +63,36 @@ def test_bad_goal_length(jaco):
     with pytest.raises(ConfigError) as err:
         FramePositionTask(jaco, "ee", "j2s6s200_end_effector", [0, 1], kp=1.0)
     assert str(err.value) == "tasks.ee.goal=[0, 1]: expected 3 finite coordinates (m)"
+
+
+ROBOT_EXPERIMENTS = ["jaco_wall", "lwr_table", "icub_two_hands"]
+
+
+@pytest.mark.parametrize("experiment", ROBOT_EXPERIMENTS)
+def test_every_task_of_every_robot_experiment_is_a_pd_law_on_its_jacobian(experiment, rng):
+    """Generic over task types: for b = Kp (x* − x(q)) − Kd A q̇ − J̇q̇ (J̇q̇ quadratic in q̇),
+    ∂b/∂q̇ = −Kd A at q̇ = 0 and ∂b/∂q = −Kp A at q̇ = 0, by central differences of b alone."""
+    from tests.conftest import compose_config
+    from wbopt.run.build import build_experiment
+
+    exp = build_experiment(compose_config([f"experiment={experiment}"]))
+    robot, controller = exp.robot, exp.problem.controller
+    assert {type(t) for t in controller.tasks} <= {FramePositionTask, JointPostureTask}
+    q = rng.uniform(robot.lower, robot.upper)
+    zero, h = np.zeros(robot.nv), 1e-6
+
+    def b(q_, v_):
+        update_kinematics(robot, q_, v_)
+        return {t.name: t.reference(robot, q_, v_, 0.0) for t in controller.tasks}
+
+    update_kinematics(robot, q, zero)
+    A = {t.name: t.jacobian(robot, q).copy() for t in controller.tasks}
+    for j in range(robot.nv):
+        e = np.zeros(robot.nv)
+        e[j] = h
+        dv = {k: (p - m) / (2 * h) for (k, p), m in zip(b(q, e).items(), b(q, -e).values())}
+        dq = {k: (p - m) / (2 * h) for (k, p), m in zip(b(q + e, zero).items(), b(q - e, zero).values())}
+        for task in controller.tasks:
+            scale = max(1.0, np.abs(A[task.name]).max())
+            np.testing.assert_allclose(dv[task.name], -task.kd * A[task.name][:, j], atol=1e-6 * scale * max(task.kd, 1))
+            np.testing.assert_allclose(dq[task.name], -task.kp * A[task.name][:, j], atol=1e-5 * scale * max(task.kp, 1))

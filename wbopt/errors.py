@@ -7,3 +7,11 @@ class ConfigError(ValueError):
     def __init__(self, key: str, value, problem: str):
         self.key, self.value, self.problem = key, value, problem
         super().__init__(f"{key}={value!r}: {problem}")
+
+
+class NumericalFailure(RuntimeError):
+    """A computation had no solution at this state (a singular system, an infeasible QP).
+
+    A rollout that meets one, a LinAlgError or an ArithmeticError ends as "failed" with the
+    reason; any other exception in a task or controller is a programming error and is raised.
+    """

@@ -1,6 +1,12 @@
 # @package _global_
 # Thesis §4.2: iCub upper body (17 DoF), one hand behind a wall, 15 priorities.
-# Start: the thesis posture at rest; x0 = the posture task alone active (feasible: it holds q*).
+# Start: the thesis posture at rest. Search: 5 restarts of 150 rollouts, each from a uniform
+# random point of the box (the thesis ran its experiments from random initial parameters); the
+# best feasible is kept. Most random profiles take the hand behind the wall but graze it; the
+# basin is chosen by cca's feasibility phase (its first feasible point either reaches or stops
+# in front of the wall's edge), so about one start in three reaches the goal (measured, seeds 1-6
+# of one 300-rollout start: 2 within 3.2 cm, 4 at 8-11 cm). From the posture task alone
+# (feasible) cca always stayed in front of the edge, 10 cm from the goal (README).
 defaults:
   - override /robot: icub_upper
   - override /scene: icub_wall
@@ -8,14 +14,17 @@ defaults:
   - override /fitness: icub_one_hand
   - override /constraints: icub_one_hand
 experiment_name: icub_one_hand
-budget: 300
+budget: 750
 baseline: null
 sim:
   dt: 0.01          # s (the thesis' framework integrated at 10 ms too)
   duration: 20.0
   q0_deg: [0, 0, 0,  -20, 30, 0, 45, 0, 0, 0,  0, 30, 0, 45, 0, 0, 0]
 optimizer:
-  x0: [0, 0, 0, 0, 0,  0, 0, 0, 0, 0,  12, 12, 12, 12, 12]
+  x0: random
+  restarts: 5
+  restart_schedule: split
+  restart_start: random
 # Each task's torque gives the smallest joint acceleration that meets it (UF metric N = M⁻²,
 # resolved-acceleration control): a hand task on the wrist centre then leaves the light
 # wrists alone. Under the framework's N (our inverse_inertia) the same task whips them past

@@ -26,31 +26,27 @@ from __future__ import annotations
 import numpy as np
 import qpsolvers
 
+from wbopt.controllers.base import Controller
 from wbopt.controllers.ghc_kernel import generalized_projectors, ghc_qp
-from wbopt.controllers.task_stack import TaskStack
-from wbopt.errors import ConfigError
+from wbopt.errors import ConfigError, NumericalFailure
 from wbopt.tasks.base import update_kinematics
 
 SOLVERS = ("daqp", "proxqp", "quadprog", "osqp")
 
 
-class QPFailure(RuntimeError):
+class QPFailure(NumericalFailure):
     """The GHC QP had no solution at this state (the rollout records it as failed)."""
 
 
-class GHC:
+class GHC(Controller):
     """τ from the GHC QP for the given tasks; `priority_matrix(α)` maps the k(k−1) inputs to α_ij."""
 
     def __init__(self, robot, tasks, regularization: float = 0.01, gram_schmidt_tol: float = 0.002,
                  solver: str = "daqp", velocity_horizon: float | None = None,
                  torque_regularization: float | None = None):
-        self.robot = robot
-        self.tasks = list(tasks)
+        super().__init__(robot, tasks)
         if len(self.tasks) < 2:
             raise ConfigError("tasks", [t.name for t in self.tasks], "the GHC needs at least two tasks")
-        names = [t.name for t in self.tasks]
-        if len(set(names)) != len(names):
-            raise ConfigError("tasks", names, "task names must be unique")
         if not (np.isfinite(regularization) and regularization > 0):
             raise ConfigError("controller.regularization", regularization, "λ must be finite and > 0")
         reg_tau = regularization if torque_regularization is None else torque_regularization
@@ -68,7 +64,6 @@ class GHC:
         k, n = len(self.tasks), robot.nv
         self._pairs = [(i, j) for i in range(k) for j in range(k) if j != i]
         self._alpha = np.zeros((k, k))
-        self.stack = TaskStack(robot, self.tasks)  # the tasks' A, b, refilled every step
         self.lb = np.concatenate([-robot.effort, np.full(n * k, -np.inf)])
         self.ub = np.concatenate([robot.effort, np.full(n * k, np.inf)])
         self.last_solution = None  # qpsolvers Solution of the latest step (tests read its duals)
@@ -88,9 +83,12 @@ class GHC:
 
     def problem(self, q: np.ndarray, v: np.ndarray, t: float, alpha) -> tuple[qpsolvers.Problem, np.ndarray]:
         """The QP at state (q, v) and the projectors P (k, n, n); kinematics updated here."""
-        robot = self.robot
-        update_kinematics(robot, q, v)
+        update_kinematics(self.robot, q, v)
         A, b, rows = self.stack.fill(q, v, t)
+        return self._qp(v, alpha, A, b, rows)
+
+    def _qp(self, v, alpha, A, b, rows) -> tuple[qpsolvers.Problem, np.ndarray]:
+        robot = self.robot
         P = generalized_projectors(A, rows, self.priority_matrix(alpha), self.tol)
         H, g, E, e = ghc_qp(robot.data.M, robot.data.nle, A, b, rows, P, self.reg, self.reg_tau)
         G = h = None
@@ -101,8 +99,8 @@ class GHC:
             h = np.concatenate([robot.velocity - v, robot.velocity + v])
         return qpsolvers.Problem(H, g, G, h, E, e, self.lb, self.ub), P
 
-    def torque(self, q: np.ndarray, v: np.ndarray, t: float, alpha) -> np.ndarray:
-        problem, _ = self.problem(q, v, t, alpha)
+    def _torque(self, q, v, t, alpha, A, b, rows) -> np.ndarray:
+        problem, _ = self._qp(v, alpha, A, b, rows)
         solution = qpsolvers.solve_problem(problem, solver=self.solver)
         self.last_solution = solution
         if not solution.found:

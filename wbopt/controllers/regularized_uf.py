@@ -24,10 +24,9 @@ from __future__ import annotations
 
 import numpy as np
 
-from wbopt.controllers.task_stack import TaskStack
+from wbopt.controllers.base import Controller
 from wbopt.controllers.uf_kernel import combine_torque
 from wbopt.errors import ConfigError
-from wbopt.tasks.base import update_kinematics
 
 METRICS = ("inverse_inertia", "inertia", "identity", "acceleration")
 
@@ -49,7 +48,7 @@ def _per_task(value, n: int, key: str) -> list:
     return values
 
 
-class RegularizedUF:
+class RegularizedUF(Controller):
     """τ = F + Σ α_i u_i over the given tasks; `metric` and `damping` per task or shared.
 
     metric: 'inverse_inertia' (N = M⁻¹: u = Aᵀ(δI + A M⁻¹ Aᵀ)⁻¹ b, the operational-space
@@ -61,13 +60,7 @@ class RegularizedUF:
     """
 
     def __init__(self, robot, tasks, metric="inverse_inertia", damping=0.0, joint_damping: float = 0.0):
-        self.robot = robot
-        self.tasks = list(tasks)
-        if not self.tasks:
-            raise ConfigError("tasks", [], "at least one task is needed")
-        names = [t.name for t in self.tasks]
-        if len(set(names)) != len(names):
-            raise ConfigError("tasks", names, "task names must be unique")
+        super().__init__(robot, tasks)
         n = len(self.tasks)
         self.metrics = _per_task(metric, n, "controller.metric")
         for m in self.metrics:
@@ -82,21 +75,14 @@ class RegularizedUF:
                 raise ConfigError("controller.damping", d, "damping (1/λ) must be finite and >= 0")
         self._metric_codes = np.array([METRICS.index(m) for m in self.metrics], dtype=np.int64)
         self._damping = np.array(self.damping)
-        self.stack = TaskStack(robot, self.tasks)  # the tasks' A, b, refilled every step
-
-    @property
-    def task_names(self) -> list[str]:
-        return [t.name for t in self.tasks]
 
     @property
     def priority_names(self) -> list[str]:
         """One soft priority α_i per task (Eq. 3.9), in task order."""
         return self.task_names
 
-    def torque(self, q: np.ndarray, v: np.ndarray, t: float, alpha: np.ndarray) -> np.ndarray:
+    def _torque(self, q, v, t, alpha, A, b, rows) -> np.ndarray:
         """Eq. 3.9 plus compensation: τ = F − k_v M q̇ + Σ α_i u_i (compiled combination)."""
-        update_kinematics(self.robot, q, v)
-        A, b, rows = self.stack.fill(q, v, t)
         data = self.robot.data
         return combine_torque(data.M, data.nle, v, A, b, rows, self._metric_codes, self._damping,
                               alpha, self.joint_damping)

@@ -4,8 +4,8 @@ from wbopt.objectives.constraints import (ConstraintSet, JointPositionLimits, Jo
                                           TorqueLimits)
 from wbopt.objectives.fitness import MultiReachingFitness, ReachingFitness
 from wbopt.objectives.link_collision import LinkCollisionCheck, LinkCollisionResult
-from wbopt.objectives.problem import Evaluation, RolloutProblem
+from wbopt.objectives.problem import BestRecord, BlackBox, Evaluation, RolloutProblem
 
-__all__ = ["ConstraintSet", "Evaluation", "JointPositionLimits", "JointVelocityLimits", "LinkCollisionCheck",
+__all__ = ["BestRecord", "BlackBox", "ConstraintSet", "Evaluation", "JointPositionLimits", "JointVelocityLimits", "LinkCollisionCheck",
            "LinkCollisionResult", "MultiReachingFitness", "ObstacleDistance", "ReachingFitness", "RolloutProblem",
            "TorqueLimits"]

@@ -2,9 +2,11 @@
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field
+from typing import Protocol
 
 import numpy as np
+import pandas as pd
 
 from wbopt.errors import ConfigError
 
@@ -24,6 +26,31 @@ class Evaluation:
     @property
     def max_violation(self) -> float:
         return float(max(0.0, np.max(self.g))) if self.g.size else 0.0
+
+
+@dataclass
+class BestRecord:
+    """What the runner writes for a reported best: its evaluation, extra best.json fields, and
+    tables (name → (DataFrame, file formats)) such as the re-simulated trajectory."""
+
+    evaluation: Evaluation
+    fields: dict = field(default_factory=dict)
+    tables: dict = field(default_factory=dict)
+
+
+class BlackBox(Protocol):
+    """What the runner and the optimizers need of a problem (rollouts and analytic problems alike)."""
+
+    dimension: int
+    bounds: tuple
+    constraint_names: list[str]
+    start: np.ndarray | None  # a problem-given start point, or None (optimizer.x0 decides)
+
+    def parameter_names(self) -> list[str]: ...
+
+    def evaluate(self, x) -> Evaluation: ...
+
+    def record(self, x) -> BestRecord: ...
 
 
 class RolloutProblem:
@@ -56,10 +83,6 @@ class RolloutProblem:
     def parameter_names(self) -> list[str]:
         return self.parametrization.parameter_names()
 
-    def report(self, ev: Evaluation) -> dict:
-        """Problem-specific fields for best.json (none for a rollout)."""
-        return {}
-
     def simulate(self, x):
         alpha = self.parametrization.values(x, self.rollout.times)
         return self.rollout.run(self.controller, alpha, self.watch)
@@ -80,3 +103,27 @@ class RolloutProblem:
         if not len(traj.t):
             return [float("nan")] * len(self.fitness.goals)
         return [float(np.linalg.norm(traj.points[-1, k] - goal)) for k, goal in enumerate(self.fitness.goals)]
+
+    def record(self, x) -> BestRecord:
+        """x re-simulated: its evaluation, the final distance of every fitness frame, the trajectory."""
+        traj = self.simulate(x)
+        return BestRecord(self.assess(traj), {"final_errors_m": self.final_errors(traj)},
+                          {"best_trajectory": (self.trajectory_table(traj), ("parquet", "csv")),
+                           "limits": (limits_table(self.rollout.robot), ("csv",))})
+
+    def trajectory_table(self, tr) -> pd.DataFrame:
+        """Per control step: t (s), α_i, q (deg), τ (N m), hand position and goal distance (m)."""
+        robot = self.rollout.robot
+        cols = {"t": tr.t}
+        cols.update({f"alpha_{n}": tr.alpha[:, i] for i, n in enumerate(self.controller.priority_names)})
+        cols.update({f"q_{j}_deg": np.degrees(tr.q[:, i]) for i, j in enumerate(robot.joint_names)})
+        cols.update({f"tau_{j}": tr.tau[:, i] for i, j in enumerate(robot.joint_names)})
+        cols.update({f"hand_{axis}_m": tr.points[:, 0, i] for i, axis in enumerate("xyz")})  # the fitness frame
+        cols["goal_distance_m"] = np.linalg.norm(tr.points[:, 0] - self.fitness.goal, axis=1)
+        return pd.DataFrame(cols)
+
+
+def limits_table(robot) -> pd.DataFrame:
+    """Per joint: position limits (deg) and torque limit (N m), for plots that read tables only."""
+    return pd.DataFrame({"joint": robot.joint_names, "lower_deg": np.degrees(robot.lower),
+                         "upper_deg": np.degrees(robot.upper), "effort_nm": robot.effort})

@@ -10,12 +10,24 @@ from wbopt.optim.restarts import Restarts
 from wbopt.optim.slsqp import SLSQPBaseline
 from wbopt.optim.single_evaluation import SingleEvaluation
 
+from wbopt.optim.registry import OptimizerEntry, OptimizerRegistry
+
 from wbopt.optim.minimize import MinimizeResult, minimize  # noqa: E402 (uses REGISTRY lazily)
 
-REGISTRY = {"cca": OnePlusOneCCA, "cmaes": CMAESDeathPenalty, "cmaes_vc": CMAESVanillaPenalty,
-            "cmaes_ac": CMAESAdaptivePenalty, "oneplusone": OnePlusOneCMA, "slsqp": SLSQPBaseline,
-            "pycma_al": PycmaAugmentedLagrangian, "handtuned": SingleEvaluation}
+# Tolerances on f − f* after 3000 evaluations of min ‖x‖² s.t. x_1 ≥ 1 in 10-D (tests/test_optim.py).
+# The (1+1)-CMA-ES that only rejects infeasible candidates stalls on the active constraint (the
+# failure Arnold & Hansen's CCA was made for). Penalty methods rank slightly infeasible points
+# well, so their best *feasible* point lags; the adaptive penalty also penalizes g ∈ [−ε, 0].
+REGISTRY = OptimizerRegistry()
+REGISTRY.register("cca", OnePlusOneCCA, halfspace_tolerance=1e-6)
+REGISTRY.register("cmaes", CMAESDeathPenalty, halfspace_tolerance=1e-6)
+REGISTRY.register("cmaes_vc", CMAESVanillaPenalty, halfspace_tolerance=5e-4)
+REGISTRY.register("cmaes_ac", CMAESAdaptivePenalty, halfspace_tolerance=3e-3)
+REGISTRY.register("oneplusone", OnePlusOneCMA, halfspace_tolerance=2e-3)
+REGISTRY.register("slsqp", SLSQPBaseline, deterministic=True, halfspace_tolerance=1e-6)
+REGISTRY.register("pycma_al", PycmaAugmentedLagrangian, halfspace_tolerance=1e-6)
+REGISTRY.register("handtuned", SingleEvaluation, baseline=True, deterministic=True)
 
-__all__ = ["REGISTRY", "CMAESAdaptivePenalty", "CMAESDeathPenalty", "CMAESVanillaPenalty", "MinimizeResult",
+__all__ = ["REGISTRY", "OptimizerEntry", "OptimizerRegistry", "CMAESAdaptivePenalty", "CMAESDeathPenalty", "CMAESVanillaPenalty", "MinimizeResult",
            "OnePlusOneCCA", "OnePlusOneCMA", "OptimResult", "Optimizer", "PycmaAugmentedLagrangian",
            "Restarts", "SLSQPBaseline", "SingleEvaluation", "derive_seed", "minimize"]

@@ -7,7 +7,6 @@ from dataclasses import dataclass
 import numpy as np
 import pandas as pd
 
-from wbopt.errors import ConfigError
 
 
 @dataclass
@@ -41,10 +40,9 @@ def minimize(fun, x0, *, method: str = "cca", sigma0: float = 0.1, budget: int =
     """
     from wbopt.optim import REGISTRY
 
-    if method not in REGISTRY or method == "handtuned":
-        raise ConfigError("method", method, f"expected one of {sorted(set(REGISTRY) - {'handtuned'})}")
+    entry = REGISTRY.method(method)
     x0 = np.asarray(x0, dtype=float).reshape(-1)
-    opt = REGISTRY[method](x0.size, x0, sigma0, bounds, seed, budget, **options)
+    opt = entry.cls(x0.size, x0, sigma0, bounds, seed, budget, **options)
     rows, seen = [], []  # seen: (x, g, h) of every evaluation, to return the best one's g and h
     while not opt.stop():
         X = np.atleast_2d(opt.ask())

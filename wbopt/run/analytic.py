@@ -1,10 +1,10 @@
-"""An analytic test problem as the runner's black box (same interface as RolloutProblem)."""
+"""An analytic test problem as the runner's black box (the BlackBox protocol, as RolloutProblem)."""
 
 from __future__ import annotations
 
 import numpy as np
 
-from wbopt.objectives import Evaluation
+from wbopt.objectives import BestRecord, Evaluation
 
 
 class AnalyticBlackBox:
@@ -39,3 +39,7 @@ class AnalyticBlackBox:
         f, g = self.problem(x)
         return Evaluation(-f, f, g, bool(np.all(g <= 0)), "ok", "",
                           float(np.linalg.norm(np.asarray(x) - self.problem.x_star)))
+
+    def record(self, x) -> BestRecord:
+        ev = self.evaluate(x)
+        return BestRecord(ev, self.report(ev))

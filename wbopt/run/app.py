@@ -1,87 +1,123 @@
-"""`wbopt` console script: a Hydra app whose bad input stops with one line, before any simulation."""
+"""`wbopt` console script: a Hydra app whose bad input stops with one line, before any simulation.
+
+Every job is composed and validated first (`precheck`); a sweep exits non-zero when any of
+its jobs failed, naming them; the task returns the best feasible fitness, so that Hydra's
+optuna or nevergrad sweepers can tune any key.
+"""
 
 from __future__ import annotations
 
-import re
+import json
+import math
+import os
+import shutil
 import sys
+import tempfile
 from pathlib import Path
 
 import hydra
 from hydra.core.hydra_config import HydraConfig
 from hydra.types import RunMode
-from omegaconf import DictConfig
+from omegaconf import DictConfig, OmegaConf
 
-CONFIG_MODULE = "wbopt.conf"
-_HYDRA_INFO_FLAGS = ("--help", "-h", "--hydra-help", "--info", "-i", "--cfg", "-c", "--shell-completion", "-sc")
+from wbopt.run.precheck import CONFIG_NAME, CONFIG_PATH, is_info_request, parse_args, precheck
+
+JOB_LOG_ENV = "WBOPT_JOB_LOG"  # folder where each job of a sweep records how it ended
 
 
-@hydra.main(version_base="1.3", config_path=f"pkg://{CONFIG_MODULE}", config_name="config")
-def _hydra_main(cfg: DictConfig) -> None:
+def _suffix(override_dirname: str) -> str:
+    """The run folder's tag for overrides beyond experiment, controller, optimizer and seed."""
+    if not override_dirname:
+        return ""
+    tag = override_dirname.replace("/", "_")
+    if len(tag) > 80:  # a file name must stay short: name long override lists by a digest
+        import hashlib
+
+        tag = hashlib.sha256(tag.encode()).hexdigest()[:10]
+    return "," + tag
+
+
+def _run_name(controller, problem, optimizer, seed) -> str:
+    """<controller>-<optimizer>-seed<k>; no controller for an analytic problem."""
+    return "-".join(([] if problem is not None else [str(controller)]) + [str(optimizer), f"seed{seed}"])
+
+
+for _name, _resolver in (("wbopt_suffix", _suffix), ("wbopt_run_name", _run_name)):
+    if not OmegaConf.has_resolver(_name):
+        OmegaConf.register_new_resolver(_name, _resolver)
+
+
+def best_fitness(out_dir: Path) -> float:
+    """The task's value for a sweeper: the best feasible φ, −inf without one, NaN if the run failed."""
+    best = out_dir / "best.json"
+    if not best.exists():
+        return math.nan
+    record = json.loads(best.read_text())
+    return float(record["fitness"]) if record["feasible"] else -math.inf
+
+
+@hydra.main(version_base="1.3", config_path=CONFIG_PATH, config_name=CONFIG_NAME)
+def _hydra_main(cfg: DictConfig) -> float:
     from wbopt.run.runner import run_job
 
     hc = HydraConfig.get()
-    status = run_job(cfg, Path(hc.runtime.output_dir))
-    if status == "failed" and hc.mode == RunMode.RUN:
+    out_dir = Path(hc.runtime.output_dir)
+    status = run_job(cfg, out_dir, controller=hc.runtime.choices.get("controller"))
+    if hc.mode == RunMode.RUN and status == "failed":
         sys.exit(1)
+    log = os.environ.get(JOB_LOG_ENV)
+    if hc.mode == RunMode.MULTIRUN and log and Path(log).is_dir():
+        (Path(log) / f"{os.getpid()}-{hc.job.num}.json").write_text(
+            json.dumps({"status": status, "dir": str(out_dir), "num": hc.job.num}))
+    return best_fitness(out_dir) if status != "failed" else math.nan
 
 
-def _first_of_sweeps(args: list[str]) -> list[str]:
-    """Overrides for one representative job: every sweep replaced by its first value."""
-    from hydra.core.override_parser.overrides_parser import OverridesParser
-
-    out = []
-    for ov in OverridesParser.create().parse_overrides(args):
-        key = ov.get_key_element()
-        if key.lstrip("+~").startswith("hydra"):
-            continue
-        if ov.is_sweep_override():
-            out.append(f"{key}={next(iter(ov.sweep_string_iterator()))}")
+def canonical_argv(parser, args, argv: list[str]) -> list[str]:
+    """argv with every option (and its value) first, then the overrides: what plain argparse reads."""
+    options, overrides, i = [], [], 0
+    while i < len(argv):
+        token = argv[i]
+        name = token.split("=", 1)[0]
+        action = parser._option_string_actions.get(name) if token.startswith("-") else None
+        if action is None:
+            overrides.append(token)
         else:
-            out.append(ov.input_line)
-    return out
+            options.append(token)
+            if action.nargs != 0 and "=" not in token and i + 1 < len(argv):
+                options.append(argv[i + 1])
+                i += 1
+        i += 1
+    assert overrides == list(args.overrides), (overrides, args.overrides)
+    return options + overrides
 
 
-def precheck(args: list[str]) -> str | None:
-    """Compose and build what the overrides describe; return a one-line error or None."""
-    from hydra import compose, initialize_config_module
-    from hydra.core.global_hydra import GlobalHydra
-
-    from wbopt.errors import ConfigError
-    from wbopt.run.build import prepare
-
-    overrides = [a for a in args if not a.startswith("-")]
-    try:
-        overrides = _first_of_sweeps(overrides)
-        GlobalHydra.instance().clear()
-        with initialize_config_module(config_module=CONFIG_MODULE, version_base="1.3"):
-            cfg = compose(config_name="config", overrides=overrides)
-        prepare(cfg)
-    except ConfigError as exc:
-        return str(exc)
-    except Exception as exc:  # noqa: BLE001 - Hydra/OmegaConf composition errors, on one line
-        message = " ".join(str(exc).split()) or type(exc).__name__
-        missing = re.search(r"Could not find '([^/']+)/([^']+)' Available options in '[^']+': (.*?) Config search", message)
-        if missing:
-            group, name, options = missing.groups()
-            return f"{group}={name}: no such config (available: {', '.join(options.split())})"
-        match = re.match(r"Could not override '([^']+)'", message)
-        if match:
-            given = next((a for a in overrides if a.split("=")[0] == match.group(1)), match.group(1))
-            return f"{given}: unknown key ({message})"
-        return message
-    finally:
-        GlobalHydra.instance().clear()
-    return None
+def _report_failed_jobs(log: Path) -> int:
+    records = [json.loads(p.read_text()) for p in sorted(log.glob("*.json"))]
+    failed = sorted((r for r in records if r["status"] == "failed"), key=lambda r: r["num"])
+    if failed:
+        names = ", ".join(f"#{r['num']} {r['dir']}" for r in failed)
+        print(f"wbopt: error: {len(failed)} of {len(records)} jobs failed: {names}", file=sys.stderr)
+        return 1
+    return 0
 
 
 def main() -> None:
-    args = sys.argv[1:]
-    if not any(a in _HYDRA_INFO_FLAGS or a.split("=")[0] in _HYDRA_INFO_FLAGS for a in args):
-        error = precheck(args)
+    argv = sys.argv[1:]
+    parser, args = parse_args(argv)
+    if not is_info_request(args):
+        error = precheck(argv)
         if error is not None:
             print(f"wbopt: error: {error}", file=sys.stderr)
             sys.exit(2)
-    _hydra_main()
+    sys.argv = [sys.argv[0], *canonical_argv(parser, args, argv)]
+    log = Path(tempfile.mkdtemp(prefix="wbopt-jobs-"))
+    os.environ[JOB_LOG_ENV] = str(log)
+    try:
+        _hydra_main()
+        code = _report_failed_jobs(log)
+    finally:
+        shutil.rmtree(log, ignore_errors=True)
+    sys.exit(code)
 
 
 if __name__ == "__main__":

@@ -71,10 +71,10 @@ def main(argv=None) -> int:
     from wbopt.optim import REGISTRY
 
     methods = args.methods.split(",")
-    unknown = [m for m in methods if m not in REGISTRY or m == "handtuned"]
+    unknown = [m for m in methods if m not in REGISTRY.methods()]
     if unknown:
         print(f"wbopt.run.coco: error: --methods={unknown[0]!r}: expected some of "
-              f"{sorted(set(REGISTRY) - {'handtuned'})}", file=sys.stderr)
+              f"{sorted(REGISTRY.methods())}", file=sys.stderr)
         return 2
     args.out.mkdir(parents=True, exist_ok=True)
     for method in methods:

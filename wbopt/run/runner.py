@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import hashlib
 import json
+import logging
 import time
 import traceback
 from pathlib import Path
@@ -12,11 +13,14 @@ import numpy as np
 import pandas as pd
 from omegaconf import DictConfig, OmegaConf
 from threadpoolctl import threadpool_limits
+from tqdm import tqdm
 
 from wbopt.errors import ConfigError
-from wbopt.objectives import RolloutProblem
 from wbopt.run.build import baseline_params, prepare
 from wbopt.run.tables import EVALUATION_COLUMNS, read_json, write_json, write_table, write_text
+
+
+log = logging.getLogger("wbopt")  # Hydra sends it to the console and the run's app.log
 
 
 def config_digest(cfg: DictConfig) -> str:
@@ -31,17 +35,26 @@ def _evaluation_dict(ev, names) -> dict:
             "constraints": dict(zip(names, map(float, ev.g)))}
 
 
-def run_job(cfg: DictConfig, out_dir: Path) -> str:
+def controller_name(cfg: DictConfig) -> str:
+    """The controller's config name (uf, ghc, ...), from its `_target_` class when not given."""
+    target = cfg.get("controller", {}).get("_target_", "") if cfg.get("problem") is None else ""
+    return {"RegularizedUF": "uf", "GHC": "ghc"}.get(target.rsplit(".", 1)[-1], target.rsplit(".", 1)[-1].lower())
+
+
+def run_job(cfg: DictConfig, out_dir: Path, controller: str | None = None) -> str:
     """Run one (config, seed) into out_dir; returns 'done', 'skipped' or 'failed'.
+
+    `controller`: the controller's config-group choice (the app passes Hydra's); analytic
+    problems have none.
 
     BLAS runs single-threaded inside a job: multi-threaded reductions round differently,
     and a run must give the same table whether it ran alone or in a parallel sweep.
     """
     with threadpool_limits(limits=1):
-        return _run_job(cfg, out_dir)
+        return _run_job(cfg, out_dir, controller)
 
 
-def _run_job(cfg: DictConfig, out_dir: Path) -> str:
+def _run_job(cfg: DictConfig, out_dir: Path, controller: str | None) -> str:
     out_dir = Path(out_dir)
     out_dir.mkdir(parents=True, exist_ok=True)
     digest = config_digest(cfg)
@@ -49,23 +62,29 @@ def _run_job(cfg: DictConfig, out_dir: Path) -> str:
     if status_path.exists():
         old = read_json(status_path)
         if old.get("status") == "done" and old.get("config_digest") == digest:
-            print(f"wbopt: {out_dir} already done, skipping")
+            log.info(f"{out_dir} already done, skipping")
             return "skipped"
         if old.get("status") == "done":
             msg = f"{out_dir} holds a finished run of another config; choose another hydra.run.dir"
-            print(f"wbopt: error: {msg}")
+            log.error(f"error: {msg}")
             return "failed"
     method = cfg.optimizer.name
-    run_id = f"{cfg.experiment_name}-{method}-seed{cfg.seed}-{digest}"
+    if cfg.get("problem") is not None:
+        controller = ""  # an analytic problem: no controller
+    elif controller is None:
+        controller = controller_name(cfg)
+    run_id = "-".join(filter(None, [cfg.experiment_name, controller, method, f"seed{cfg.seed}", digest]))
     write_text(out_dir / "config.yaml", OmegaConf.to_yaml(cfg, resolve=True))
     write_json(status_path, {"status": "running", "run_id": run_id, "config_digest": digest})
     rows: list[dict] = []
     try:
         exp, opt = prepare(cfg)
         problem = exp.problem
-        ident = dict(run_id=run_id, experiment=cfg.experiment_name, method=method, seed=int(cfg.seed))
-        _optimize(opt, problem, rows, ident,
-                  checkpoint=lambda r: write_table(_ordered(pd.DataFrame(r)), out_dir / "evaluations"))
+        ident = dict(run_id=run_id, experiment=cfg.experiment_name, controller=controller, method=method,
+                     seed=int(cfg.seed))
+        with tqdm(total=cfg.budget, desc=run_id, unit="rollout", leave=False, disable=None) as bar:  # terminals only
+            _optimize(opt, problem, rows, ident, progress=bar.update,
+                      checkpoint=lambda r: write_table(_ordered(pd.DataFrame(r)), out_dir / "evaluations"))
         _write_results(cfg, out_dir, problem, opt, rows)
     except Exception as exc:  # noqa: BLE001 - a failed run is recorded, never lost
         if rows:
@@ -73,17 +92,17 @@ def _run_job(cfg: DictConfig, out_dir: Path) -> str:
         error = str(exc) if isinstance(exc, ConfigError) else f"{type(exc).__name__}: {exc}"
         write_json(status_path, {"status": "failed", "run_id": run_id, "config_digest": digest, "error": error,
                                  "traceback": traceback.format_exc()})
-        print(f"wbopt: run {run_id} failed: {error}")
+        log.error(f"run {run_id} failed: {error}")
         return "failed"
     write_json(status_path, {"status": "done", "run_id": run_id, "config_digest": digest,
                              "evaluations": len(rows)})
-    print(_summary_line(out_dir, run_id, len(rows)))
+    log.info(_summary_line(out_dir, run_id, len(rows)))
     return "done"
 
 
 def _summary_line(out_dir: Path, run_id: str, evaluations: int) -> str:
     best = read_json(out_dir / "best.json")
-    text = f"wbopt: {run_id}: {evaluations} evaluations, best φ = {best['fitness']:.4f}"
+    text = f"{run_id}: {evaluations} evaluations, best φ = {best['fitness']:.4f}"
     text += " (feasible)" if best["feasible"] else " (no feasible solution)"
     if (out_dir / "baseline.json").exists():
         text += f", hand-tuned φ = {read_json(out_dir / 'baseline.json')['fitness']:.4f}"
@@ -93,7 +112,7 @@ def _summary_line(out_dir: Path, run_id: str, evaluations: int) -> str:
 CHECKPOINT_EVERY = 100  # evaluations between partial writes of the table
 
 
-def _optimize(opt, problem, rows: list, ident: dict, checkpoint=None) -> None:
+def _optimize(opt, problem, rows: list, ident: dict, checkpoint=None, progress=None) -> None:
     """Ask/tell until the budget is spent, one row per evaluation appended to `rows`.
 
     `checkpoint(rows)` is called every CHECKPOINT_EVERY evaluations, so that a run killed
@@ -117,6 +136,8 @@ def _optimize(opt, problem, rows: list, ident: dict, checkpoint=None) -> None:
                          "restart": restart})
             costs.append(ev.cost)
             G.append(ev.g)
+            if progress is not None:
+                progress(1)
             if checkpoint is not None and len(rows) % CHECKPOINT_EVERY == 0:
                 checkpoint(rows)
         opt.tell(X, np.asarray(costs), np.asarray(G))
@@ -133,16 +154,14 @@ def _write_results(cfg, out_dir: Path, problem, opt, rows: list) -> None:
     write_table(df, out_dir / "evaluations")
     names = problem.constraint_names
     res = opt.result  # best feasible, or the least violating if none was feasible
-    rollout = isinstance(problem, RolloutProblem)
-    traj = problem.simulate(res.x) if rollout else None  # re-simulated: the tables do not just trust the log
-    ev = problem.assess(traj) if rollout else problem.evaluate(res.x)
+    record = problem.record(res.x)  # re-evaluated (re-simulated): the tables do not just trust the log
     best = {"parameters": res.x.tolist(), "parameter_names": problem.parameter_names(),
-            "optimizer_found_feasible": res.feasible, **_evaluation_dict(ev, names), **problem.report(ev)}
-    if rollout:  # every fitness frame's distance to its goal at T (two hands: right, left)
-        best["final_errors_m"] = problem.final_errors(traj)
+            "optimizer_found_feasible": res.feasible, **_evaluation_dict(record.evaluation, names), **record.fields}
     write_json(out_dir / "best.json", best)
     cons = pd.DataFrame({"name": list(best["constraints"]), "value": list(best["constraints"].values())})
     write_table(cons, out_dir / "constraints", formats=("csv",))
+    for name, (table, formats) in record.tables.items():
+        write_table(table, out_dir / name, formats=formats)
     baseline = None
     if cfg.get("baseline") is not None:
         x_base = baseline_params(cfg, problem)
@@ -152,27 +171,6 @@ def _write_results(cfg, out_dir: Path, problem, opt, rows: list) -> None:
     from wbopt.run.plots import convergence_plot, rollout_plot  # matplotlib only when writing results
 
     convergence_plot(df, out_dir / "convergence.png", baseline=baseline)
-    if rollout:
-        table = trajectory_table(problem, traj)
-        write_table(table, out_dir / "best_trajectory")
-        write_table(limits_table(problem.rollout.robot), out_dir / "limits", formats=("csv",))
-        rollout_plot(table, out_dir / "best_rollout.png", title=f"{cfg.experiment_name}, {cfg.optimizer.name}, "
-                     f"seed {cfg.seed}: best φ = {best['fitness']:.4f}")
-
-
-def trajectory_table(problem, tr) -> pd.DataFrame:
-    """Per control step of a simulated trajectory: t (s), α_i, q (deg), τ (N m), goal distance (m)."""
-    robot = problem.rollout.robot
-    cols = {"t": tr.t}
-    cols.update({f"alpha_{n}": tr.alpha[:, i] for i, n in enumerate(problem.controller.priority_names)})
-    cols.update({f"q_{j}_deg": np.degrees(tr.q[:, i]) for i, j in enumerate(robot.joint_names)})
-    cols.update({f"tau_{j}": tr.tau[:, i] for i, j in enumerate(robot.joint_names)})
-    cols.update({f"hand_{axis}_m": tr.points[:, 0, i] for i, axis in enumerate("xyz")})  # the fitness frame
-    cols["goal_distance_m"] = np.linalg.norm(tr.points[:, 0] - problem.fitness.goal, axis=1)
-    return pd.DataFrame(cols)
-
-
-def limits_table(robot) -> pd.DataFrame:
-    """Per joint: position limits (deg) and torque limit (N m), for plots that read tables only."""
-    return pd.DataFrame({"joint": robot.joint_names, "lower_deg": np.degrees(robot.lower),
-                         "upper_deg": np.degrees(robot.upper), "effort_nm": robot.effort})
+    if "best_trajectory" in record.tables:
+        rollout_plot(record.tables["best_trajectory"][0], out_dir / "best_rollout.png",
+                     title=f"{cfg.experiment_name}, {cfg.optimizer.name}, seed {cfg.seed}: best φ = {best['fitness']:.4f}")

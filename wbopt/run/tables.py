@@ -9,7 +9,7 @@ from pathlib import Path
 
 import pandas as pd
 
-EVALUATION_COLUMNS = ["run_id", "experiment", "method", "seed", "eval", "fitness", "cost", "max_violation",
+EVALUATION_COLUMNS = ["run_id", "experiment", "controller", "method", "seed", "eval", "fitness", "cost", "max_violation",
                       "feasible", "best_fitness", "wall_time_s"]
 
 

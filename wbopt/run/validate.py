@@ -59,6 +59,9 @@ def validate_config(cfg: DictConfig) -> None:
         raise ConfigError("sim.q0_deg", cfg.sim.get("q0_deg", "???"), "the experiment must set a start configuration")
     _check_keys(cfg.optimizer, "optimizer", OPTIMIZER_KEYS)
     _check_target(cfg.optimizer.make, "optimizer.make")
+    from wbopt.optim import REGISTRY
+
+    REGISTRY.check_config_name(cfg.optimizer.get("name"), cfg.optimizer.make._target_)
     for group in ("robot", "controller", "parametrization", "fitness"):
         _check_target(cfg[group], group)
     for group in COLLECTIONS:

@@ -9,7 +9,7 @@ import numpy as np
 import pinocchio as pin
 from numba import njit
 
-from wbopt.errors import ConfigError
+from wbopt.errors import ConfigError, NumericalFailure
 
 INTEGRATORS = ("semi_implicit_euler", "rk4")
 
@@ -167,7 +167,8 @@ class Rollout:
                     else:
                         reason = f"non-finite state at {when}"
                     break
-        except Exception as exc:  # noqa: BLE001 - a rollout never raises to the optimizer
+        except (np.linalg.LinAlgError, ArithmeticError, NumericalFailure) as exc:  # numerical: the rollout fails;
+            # any other exception (a programming error in a task or controller) is raised
             status, reason = "failed", f"{type(exc).__name__}: {exc} at t={self.times[k]:.3f} s"
         # world positions of every watch point at every step, in one compiled pass over qs
         points = self.watch_ids(list(watch))

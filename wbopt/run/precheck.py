@@ -1,0 +1,142 @@
+"""Validate every job a command line describes, composed by Hydra itself, before any simulation.
+
+The search path is built as Hydra's own `_run_hydra` builds it (the package's configs, then
+`--config-dir`/`-cd` prepended, `hydra.searchpath` honoured by the config loader); a run is
+composed with `compose_config`, and each job of a basic sweep with the same
+`load_sweep_config` the launcher calls. So a user's config folder, a `--config-name`
+primary config and every value of every sweep are checked exactly as they will run.
+Sweepers that choose values while they run (optuna, nevergrad) get their fixed part
+checked here and each trial checked by the task before its first rollout.
+"""
+
+from __future__ import annotations
+
+import argparse
+import os
+import re
+
+from omegaconf import DictConfig, OmegaConf, open_dict
+
+CONFIG_PATH = "pkg://wbopt.conf"
+CONFIG_NAME = "config"
+BASIC_SWEEPER = "hydra._internal.core_plugins.basic_sweeper.BasicSweeper"
+
+
+def parse_args(argv: list[str]) -> tuple[argparse.ArgumentParser, argparse.Namespace]:
+    """Hydra's own argument parser, read intermixed: `-m` and `-cd DIR` anywhere among the overrides."""
+    from hydra._internal.utils import get_args_parser
+
+    parser = get_args_parser()
+    return parser, parser.parse_intermixed_args(argv)
+
+
+def is_info_request(args: argparse.Namespace) -> bool:
+    return bool(args.help or args.hydra_help or args.cfg or args.info or args.shell_completion)
+
+
+def _search_path(config_dir: str | None):
+    from hydra._internal.utils import create_automatic_config_search_path
+    from hydra.core.config_search_path import SearchPathQuery
+
+    from wbopt.errors import ConfigError
+
+    search_path = create_automatic_config_search_path(None, None, CONFIG_PATH)
+    if config_dir is not None:
+        path = os.path.abspath(config_dir)
+        if not os.path.isdir(path):
+            raise ConfigError("--config-dir", config_dir, "no such directory")
+        search_path.prepend(provider="command-line", path=f"file://{path}", anchor=SearchPathQuery(provider="schema"))
+    return search_path
+
+
+def _task_config(cfg: DictConfig) -> DictConfig:
+    """The config a job's task function receives: without the `hydra` node."""
+    task = cfg.copy()
+    with open_dict(task):
+        task.pop("hydra", None)
+    return task
+
+
+def _sweep_jobs(master: DictConfig, parser_factory) -> list[list[str]] | None:
+    """Each job's overrides for Hydra's basic sweeper; None for a sweeper that picks values itself."""
+    from hydra._internal.core_plugins.basic_sweeper import BasicSweeper
+
+    sweeper = master.hydra.sweeper
+    if sweeper.get("_target_") != BASIC_SWEEPER:
+        return None
+    params = [f"{k}={v}" for k, v in (sweeper.get("params") or {}).items()]
+    task = list(OmegaConf.to_container(master.hydra.overrides.task, resolve=False))
+    return BasicSweeper.split_arguments(parser_factory().parse_overrides(params + task), None)[0]
+
+
+def job_configs(args: argparse.Namespace):
+    """Yield (label, task config) for every job the parsed command line will run."""
+    from hydra._internal.hydra import Hydra
+    from hydra.core.global_hydra import GlobalHydra
+    from hydra.core.override_parser.overrides_parser import OverridesParser
+    from hydra.types import RunMode
+
+    config_name = args.config_name or CONFIG_NAME
+    GlobalHydra.instance().clear()
+    try:
+        hydra = Hydra.create_main_hydra2(task_name="app", config_search_path=_search_path(args.config_dir))
+        mode = hydra.get_mode(config_name=config_name, overrides=args.overrides)
+        if not (args.multirun or mode == RunMode.MULTIRUN):
+            yield "", _task_config(hydra.compose_config(config_name, args.overrides, run_mode=RunMode.RUN))
+            return
+        master = hydra.compose_config(config_name, args.overrides, run_mode=RunMode.MULTIRUN)
+        jobs = _sweep_jobs(master, lambda: OverridesParser.create(config_loader=hydra.config_loader))
+        if jobs is None:  # values chosen during the sweep: check the fixed part now
+            fixed = [o.input_line for o in OverridesParser.create().parse_overrides(args.overrides)
+                     if not o.is_sweep_override() and not o.get_key_element().lstrip("+~").startswith("hydra")]
+            jobs = [fixed]
+        for number, overrides in enumerate(jobs):
+            cfg = hydra.config_loader.load_sweep_config(master_config=master, sweep_overrides=list(overrides))
+            yield f"job #{number} ({' '.join(overrides)}): " if len(jobs) > 1 else "", _task_config(cfg)
+    finally:
+        GlobalHydra.instance().clear()
+
+
+def _config_key(cfg: DictConfig) -> str:
+    """Jobs that differ only in their seed build the same objects: build them once."""
+    plain = OmegaConf.to_container(cfg, resolve=False)
+    plain.pop("seed", None)
+    return repr(plain)
+
+
+def precheck(argv: list[str]) -> str | None:
+    """Compose, validate and build every job of the command line; a one-line error or None."""
+    from wbopt.errors import ConfigError
+    from wbopt.run.build import prepare
+    from wbopt.run.validate import validate_config
+
+    label = ""
+    try:
+        _, args = parse_args(argv)
+        built: set[str] = set()
+        for label, cfg in job_configs(args):
+            validate_config(cfg)
+            key = _config_key(cfg)
+            if key not in built:
+                prepare(cfg)
+                built.add(key)
+    except ConfigError as exc:
+        return label + str(exc)
+    except SystemExit:  # argparse already printed its one-line usage error
+        return "could not parse the command line (see above)"
+    except Exception as exc:  # noqa: BLE001 - Hydra/OmegaConf composition errors, on one line
+        return label + composition_message(exc, argv)
+    return None
+
+
+def composition_message(exc: Exception, argv: list[str]) -> str:
+    message = " ".join(str(exc).split()) or type(exc).__name__
+    missing = re.search(r"Could not find '([^/']+)/([^']+)' Available options in '[^']+': (.*?) Config search", message)
+    if missing:
+        group, name, options = missing.groups()
+        return f"{group}={name}: no such config (available: {', '.join(options.split())})"
+    match = re.match(r"Could not override '([^']+)'", message)
+    if match:
+        given = next((a for a in argv if a.split("=")[0].lstrip("+~") == match.group(1)), match.group(1))
+        return f"{given}: unknown key ({message})"
+    return message
