@@ -109,3 +109,24 @@ def test_reaching_keeps_the_wrists_within_limits_only_under_the_acceleration_met
     joints = [n for n, g in zip(problem.constraint_names, ev.g) if g > 0 and n.endswith(("_qmin", "_qmax"))]
     assert ev.final_error < 0.003
     assert ("r_wrist_yaw_qmax" in joints) if wrist_violated else joints == []
+
+
+def test_the_one_hand_goal_is_reachable_with_every_check_point_clear():
+    """A static pose (found by SLSQP over q with the check points as constraints, rounded to
+    0.1°): the right hand at its goal, every wall check point ≥ 2.5 cm beyond its d_min, inside
+    the joint limits — so the 8-11 cm the learned motions may stop short is not the geometry."""
+    import pinocchio as pin
+
+    exp, _ = built("experiment=icub_one_hand")
+    robot, wall = exp.robot, exp.scene["wall"]
+    q = np.radians([20.6, -3.8, -32.9, -59.7, 83.6, 21.5, 9.6, -30.6, 5.9, -16.9,
+                    0.2, 114.3, 21.7, 99.7, 32.4, -13.9, 16.8])
+    assert np.all(q >= robot.lower) and np.all(q <= robot.upper)
+    pin.framesForwardKinematics(robot.model, robot.data, q)
+    hand = robot.data.oMf[robot.frame_id("r_hand")].translation
+    assert np.linalg.norm(hand - np.array([0.35, -0.15, 0.7])) < 0.005
+    for group in exp.problem.constraints.groups:
+        if hasattr(group, "obstacle"):
+            for point in group.points:
+                p = robot.data.oMf[robot.frame_id(point.frame)].act(np.asarray(point.offset))
+                assert wall.signed_distance(p) > group.d_min + 0.025, point

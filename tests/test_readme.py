@@ -59,6 +59,7 @@ def test_readme_starts_with_install_and_tests():
 
 @pytest.mark.slow
 def test_every_readme_command_runs(tmp_path):
+    (tmp_path / "examples").symlink_to(ROOT / "examples")  # README paths are relative to the checkout
     for command in readme_commands()[2:]:
         argv = tiny(shlex.split(command))
         out = subprocess.run(argv, cwd=tmp_path, capture_output=True, text=True, timeout=900)

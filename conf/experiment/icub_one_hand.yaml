@@ -1,12 +1,11 @@
 # @package _global_
 # Thesis §4.2: iCub upper body (17 DoF), one hand behind a wall, 15 priorities.
-# Start: the thesis posture at rest. Search: 5 restarts of 150 rollouts, each from a uniform
-# random point of the box (the thesis ran its experiments from random initial parameters); the
-# best feasible is kept. Most random profiles take the hand behind the wall but graze it; the
-# basin is chosen by cca's feasibility phase (its first feasible point either reaches or stops
-# in front of the wall's edge), so about one start in three reaches the goal (measured, seeds 1-6
-# of one 300-rollout start: 2 within 3.2 cm, 4 at 8-11 cm). From the posture task alone
-# (feasible) cca always stayed in front of the edge, 10 cm from the goal (README).
+# Start: the thesis posture at rest. x0 = a uniform random point of the box (the thesis ran its
+# experiments from random initial parameters). Most random profiles take the hand behind the wall
+# but graze it; cca's feasibility phase then picks the basin: its first feasible point either
+# reaches round the corner or stops in front of the edge (README: measured over 10 seeds). From
+# the posture task alone (feasible) cca always stayed in front of the edge, 10 cm from the goal;
+# 5 restarts of 150 rollouts did not reach more often than one start of 300.
 defaults:
   - override /robot: icub_upper
   - override /scene: icub_wall
@@ -14,7 +13,7 @@ defaults:
   - override /fitness: icub_one_hand
   - override /constraints: icub_one_hand
 experiment_name: icub_one_hand
-budget: 750
+budget: 300
 baseline: null
 sim:
   dt: 0.01          # s (the thesis' framework integrated at 10 ms too)
@@ -22,9 +21,6 @@ sim:
   q0_deg: [0, 0, 0,  -20, 30, 0, 45, 0, 0, 0,  0, 30, 0, 45, 0, 0, 0]
 optimizer:
   x0: random
-  restarts: 5
-  restart_schedule: split
-  restart_start: random
 # Each task's torque gives the smallest joint acceleration that meets it (UF metric N = M⁻²,
 # resolved-acceleration control): a hand task on the wrist centre then leaves the light
 # wrists alone. Under the framework's N (our inverse_inertia) the same task whips them past

@@ -1,11 +1,11 @@
 """Fitness and named constraints g_j ≤ 0 of a rollout, and the black-box problem they make."""
 
-from wbopt.objectives.constraints import (ConstraintSet, JointPositionLimits, JointVelocityLimits, ObstacleDistance,
-                                          TorqueLimits)
+from wbopt.objectives.constraints import (Constraint, ConstraintSet, JointPositionLimits, JointVelocityLimits,
+                                          ObstacleDistance, TorqueLimits)
 from wbopt.objectives.fitness import MultiReachingFitness, ReachingFitness
 from wbopt.objectives.link_collision import LinkCollisionCheck, LinkCollisionResult
 from wbopt.objectives.problem import BestRecord, BlackBox, Evaluation, RolloutProblem
 
-__all__ = ["BestRecord", "BlackBox", "ConstraintSet", "Evaluation", "JointPositionLimits", "JointVelocityLimits", "LinkCollisionCheck",
-           "LinkCollisionResult", "MultiReachingFitness", "ObstacleDistance", "ReachingFitness", "RolloutProblem",
+__all__ = ["BestRecord", "BlackBox", "Constraint", "ConstraintSet", "Evaluation", "JointPositionLimits",
+           "JointVelocityLimits", "LinkCollisionCheck", "LinkCollisionResult", "MultiReachingFitness", "ObstacleDistance", "ReachingFitness", "RolloutProblem",
            "TorqueLimits"]

@@ -2,23 +2,41 @@
 
 from __future__ import annotations
 
+from abc import ABC, abstractmethod
+
 import numpy as np
 
 from wbopt.errors import ConfigError
 from wbopt.sim.rollout import WatchPoint
 
 
-class JointPositionLimits:
-    """Two per joint: max_t (lower − q_t) and max_t (q_t − upper), rad."""
+class Constraint(ABC):
+    """A group of named constraints, one signature for all: `values(traj, points) → g`.
 
-    points: tuple = ()
+    `names` (one per value) and `points` (WatchPoints whose world positions the rollout records;
+    empty for constraints on q, q̇, τ) are set by the constructor; `points` in `values` is the
+    (T, len(self.points), 3) slice of the trajectory's recorded positions. A new constraint is a
+    subclass plus a YAML node in `constraints/` (it receives `robot`, and `obstacle` when the
+    node names one in `scene/`).
+    """
+
+    names: list[str]
+    points: tuple | list = ()
+
+    @abstractmethod
+    def values(self, traj, points: np.ndarray) -> np.ndarray:
+        """g (len(names)); ≤ 0 is feasible. An empty trajectory (nothing simulated) gives zeros."""
+
+
+class JointPositionLimits(Constraint):
+    """Two per joint: max_t (lower − q_t) and max_t (q_t − upper), rad."""
 
     def __init__(self, robot, margin_deg: float = 0.0):
         self.lower = robot.lower + np.radians(margin_deg)
         self.upper = robot.upper - np.radians(margin_deg)
         self.names = [f"{j}_{side}" for j in robot.joint_names for side in ("qmin", "qmax")]
 
-    def values(self, traj) -> np.ndarray:
+    def values(self, traj, points=None) -> np.ndarray:
         if len(traj.q) == 0:  # nothing simulated: only `rollout_diverged` is violated
             return np.zeros(len(self.names))
         lo = np.max(self.lower - traj.q, axis=0)
@@ -33,23 +51,19 @@ def _two_sided(signal: np.ndarray, bound: np.ndarray) -> np.ndarray:
     return np.column_stack([lo, hi]).reshape(-1)
 
 
-class TorqueLimits:
+class TorqueLimits(Constraint):
     """Two per joint: max_t (−τ_max − τ_t) and max_t (τ_t − τ_max), N m."""
-
-    points: tuple = ()
 
     def __init__(self, robot, scale: float = 1.0):
         self.effort = robot.effort * float(scale)
         self.names = [f"{j}_{side}" for j in robot.joint_names for side in ("taumin", "taumax")]
 
-    def values(self, traj) -> np.ndarray:
+    def values(self, traj, points=None) -> np.ndarray:
         return _two_sided(traj.tau, self.effort) if len(traj.tau) else np.zeros(len(self.names))
 
 
-class JointVelocityLimits:
+class JointVelocityLimits(Constraint):
     """Two per joint: max_t (−q̇_max − q̇_t) and max_t (q̇_t − q̇_max), rad/s."""
-
-    points: tuple = ()
 
     def __init__(self, robot, scale: float = 1.0):
         if not (np.isfinite(scale) and scale > 0):
@@ -57,11 +71,11 @@ class JointVelocityLimits:
         self.velocity = robot.velocity * float(scale)
         self.names = [f"{j}_{side}" for j in robot.joint_names for side in ("vmin", "vmax")]
 
-    def values(self, traj) -> np.ndarray:
+    def values(self, traj, points=None) -> np.ndarray:
         return _two_sided(traj.v, self.velocity) if len(traj.v) else np.zeros(len(self.names))
 
 
-class ObstacleDistance:
+class ObstacleDistance(Constraint):
     """One per check point: d_min − min_t distance(point_t, obstacle), m."""
 
     def __init__(self, robot, obstacle, points, d_min: float = 0.01):
@@ -106,12 +120,9 @@ class ConstraintSet:
         """g for a trajectory; its watch points start at column `offset` of traj.points."""
         out, col = [], offset
         for g in self.groups:
-            if g.points:
-                k = len(g.points)
-                out.append(g.values(traj, traj.points[:, col:col + k]))
-                col += k
-            else:
-                out.append(g.values(traj))
+            k = len(g.points)
+            out.append(g.values(traj, traj.points[:, col:col + k]))
+            col += k
         # An unfinished rollout (diverged or failed) violates this constraint by 1.
         out.append(np.array([0.0 if traj.ok else 1.0]))
         return np.concatenate(out)

@@ -90,9 +90,18 @@ def job_configs(args: argparse.Namespace):
             fixed = [o.input_line for o in OverridesParser.create().parse_overrides(args.overrides)
                      if not o.is_sweep_override() and not o.get_key_element().lstrip("+~").startswith("hydra")]
             jobs = [fixed]
+        composed: dict[tuple, DictConfig] = {}  # jobs that differ only in their seed: composed once
         for number, overrides in enumerate(jobs):
-            cfg = hydra.config_loader.load_sweep_config(master_config=master, sweep_overrides=list(overrides))
-            yield f"job #{number} ({' '.join(overrides)}): " if len(jobs) > 1 else "", _task_config(cfg)
+            others = tuple(o for o in overrides if not o.startswith("seed="))
+            if others not in composed:
+                cfg = hydra.config_loader.load_sweep_config(master_config=master, sweep_overrides=list(overrides))
+                composed[others] = _task_config(cfg)
+            cfg = composed[others].copy()
+            seeds = [o for o in overrides if o.startswith("seed=")]
+            if seeds:
+                with open_dict(cfg):
+                    cfg.seed = OverridesParser.create().parse_override(seeds[-1]).value()
+            yield f"job #{number} ({' '.join(overrides)}): " if len(jobs) > 1 else "", cfg
     finally:
         GlobalHydra.instance().clear()
 
