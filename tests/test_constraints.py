@@ -3,6 +3,7 @@
 import numpy as np
 import pytest
 
+from wbopt.errors import ConfigError
 from wbopt.objectives import ConstraintSet, JointPositionLimits, ObstacleDistance, ReachingFitness, TorqueLimits
 from wbopt.sim import Box, Trajectory
 
@@ -63,6 +64,11 @@ def test_reaching_fitness_terms_and_caps(jaco):
     big = make_traj(np.zeros((3, 6)), tau * 10, pts)
     assert fit.value(big, pts) == pytest.approx(-0.5 * (0.15 + 1.0))  # effort capped at 1
     assert fit.value(make_traj(np.zeros((3, 6)), tau, pts, status="diverged"), pts) == -1.0
+    framework = ReachingFitness(jaco, "j2s6s200_end_effector", [0, 0, 1], eps_max=10.0, u_max=100.0, error_weight=3)
+    assert framework.value(traj, pts) == pytest.approx(-(3 * 0.15 + 0.25) / 4)  # the framework's iCub weighting
+    with pytest.raises(ConfigError) as err:
+        ReachingFitness(jaco, "j2s6s200_end_effector", [0, 0, 1], eps_max=10.0, u_max=100.0, error_weight=0)
+    assert str(err.value) == "fitness.error_weight=0: must be finite and > 0"
 
 
 def test_an_empty_rollout_is_infeasible_without_crashing(jaco):

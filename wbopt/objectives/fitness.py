@@ -12,7 +12,10 @@ EFFORTS = ("sum_squares", "max_abs")
 
 
 class ReachingFitness:
-    """φ = −½ (min(1, Σ_t ‖p_t − p*‖ / ε_max) + min(1, U / u_max)).
+    """φ = −(w·min(1, Σ_t ‖p_t − p*‖ / ε_max) + min(1, U / u_max)) / (w + 1).
+
+    w = `error_weight`: 1 gives the thesis' Eq. 4.1 (−½ (… + …)); its framework's iCub fitness
+    weighs the error 3:1, φ = −(3·err + effort)/4 (w = 3).
 
     Sums run over control steps; p_t is the position (m) of `frame`, u_t the commanded
     torque (N m). U is Σ_t ‖u_t‖² (N²m², `effort: sum_squares`, §4.1.1) or max_t ‖u_t‖_∞
@@ -20,8 +23,12 @@ class ReachingFitness:
     does), so φ ∈ [−1, 0]. A rollout that did not finish scores φ = −1.
     """
 
-    def __init__(self, robot, frame: str, goal, eps_max: float, u_max: float, effort: str = "sum_squares"):
+    def __init__(self, robot, frame: str, goal, eps_max: float, u_max: float, effort: str = "sum_squares",
+                 error_weight: float = 1.0):
         robot.frame_id(frame, key="fitness.frame")
+        if not (np.isfinite(error_weight) and error_weight > 0):
+            raise ConfigError("fitness.error_weight", error_weight, "must be finite and > 0")
+        self.error_weight = float(error_weight)
         g = np.asarray(goal, dtype=float).reshape(-1)
         if g.size != 3:
             raise ConfigError("fitness.goal", g.tolist(), "expected 3 coordinates (m)")
@@ -53,29 +60,33 @@ class ReachingFitness:
         if not traj.ok:
             return -1.0
         err, effort = self.terms(traj, points)
-        return -0.5 * (min(1.0, err / self.eps_max) + min(1.0, effort / self.u_max))
+        w = self.error_weight
+        return -(w * min(1.0, err / self.eps_max) + min(1.0, effort / self.u_max)) / (w + 1.0)
 
 
 class MultiReachingFitness:
-    """φ = −½ (Σ_k min(1, Σ_t ‖p_k,t − p_k*‖ / ε_max) + min(1, U / u_max)), thesis Eq. 4.2.
+    """φ = −(w·Σ_k min(1, Σ_t ‖p_k,t − p_k*‖ / ε_max) + min(1, U / u_max)) / (w + 1), w = 1: Eq. 4.2.
 
     One tracking term per target {frame, goal} (two hands in §4.2), one effort term U as in
     ReachingFitness, so φ ∈ [−(K + 1)/2, 0] for K targets. `goal` (the first target's) is
     what the tables' final distance reports. A rollout that did not finish scores the floor.
     """
 
-    def __init__(self, robot, targets, eps_max: float, u_max: float, effort: str = "sum_squares"):
+    def __init__(self, robot, targets, eps_max: float, u_max: float, effort: str = "sum_squares",
+                 error_weight: float = 1.0):
         targets = list(targets)
         if not targets:
             raise ConfigError("fitness.targets", [], "at least one {frame, goal} target is needed")
-        self.parts = [ReachingFitness(robot, t["frame"], t["goal"], eps_max, u_max, effort) for t in targets]
+        self.parts = [ReachingFitness(robot, t["frame"], t["goal"], eps_max, u_max, effort, error_weight)
+                      for t in targets]
         self.points = [p.points[0] for p in self.parts]
         self.goals = [p.goal for p in self.parts]
         self.goal = self.goals[0]
 
     def value(self, traj, points: np.ndarray) -> float:
+        first = self.parts[0]  # all parts share ε_max, u_max, the effort measure and w
+        w = first.error_weight
         if not traj.ok:
-            return -0.5 * (len(self.parts) + 1)
-        first = self.parts[0]  # all parts share ε_max, u_max and the effort measure
+            return -(w * len(self.parts) + 1.0) / (w + 1.0)
         tracking = sum(min(1.0, p.tracking_error(points[:, k]) / first.eps_max) for k, p in enumerate(self.parts))
-        return -0.5 * (tracking + min(1.0, first.effort_of(traj) / first.u_max))
+        return -(w * tracking + min(1.0, first.effort_of(traj) / first.u_max)) / (w + 1.0)
