@@ -1,0 +1,13 @@
+# iCub with a free-flyer root (thesis §3.3, §4.3): the 23 torque-controlled joints of the
+# stand-up (torso 3, arms 4 + 4, legs 6 + 6); wrists and neck locked at 0. Massive links with
+# (near) zero inertia in example-robot-data's URDF get a solid sphere's of 3 cm (both engines).
+_target_: wbopt.robots.load_floating_urdf_robot
+name: icub_floating
+urdf: icub_description/robots/icub.urdf
+distribution: example-robot-data
+keep_joints: [l_hip_pitch, l_hip_roll, l_hip_yaw, l_knee, l_ankle_pitch, l_ankle_roll,
+              r_hip_pitch, r_hip_roll, r_hip_yaw, r_knee, r_ankle_pitch, r_ankle_roll,
+              torso_pitch, torso_roll, torso_yaw,
+              l_shoulder_pitch, l_shoulder_roll, l_shoulder_yaw, l_elbow,
+              r_shoulder_pitch, r_shoulder_roll, r_shoulder_yaw, r_elbow]
+inertia_radius: 0.03   # m

@@ -1,0 +1,73 @@
+"""MuJoCo as the plant of a floating-base robot, built with MjSpec from the robot's own URDF text.
+
+The URDF is the one pinocchio loaded (robots.floating_base), so both engines hold the same
+bodies, masses and inertias; static bodies are not fused (the root keeps its mass), the root
+body gets a free joint and every actuated joint a torque motor limited to its effort.
+State conversions: MuJoCo's free joint has qpos quaternion (w, x, y, z) and qvel = [world
+linear velocity, body angular velocity]; pinocchio's q quaternion is (x, y, z, w) and
+v = [body linear, body angular].
+"""
+
+from __future__ import annotations
+
+import mujoco
+import numpy as np
+import pinocchio as pin
+
+
+class MujocoPlant:
+    """mj_step at `timestep` (s); torques (N m) held between control steps (zero-order hold)."""
+
+    def __init__(self, robot, timestep: float = 0.001):
+        spec = mujoco.MjSpec.from_string(robot.urdf_xml)
+        spec.compiler.fusestatic = False  # keep the root (and its 4.7 kg on the iCub) a body
+        spec.option.timestep = float(timestep)
+        spec.worldbody.bodies[0].add_freejoint()
+        for name, effort in zip(robot.joint_names, robot.effort):
+            spec.add_actuator(name=name, target=name, trntype=mujoco.mjtTrn.mjTRN_JOINT,
+                              ctrllimited=True, ctrlrange=[-effort, effort])
+        self.model = spec.compile()
+        self.data = mujoco.MjData(self.model)
+        self.robot = robot
+        # pinocchio joint j (2 …) ↔ MuJoCo qpos / qvel addresses, matched by name
+        self._qadr = np.array([self.model.joint(n).qposadr[0] for n in robot.joint_names])
+        self._vadr = np.array([self.model.joint(n).dofadr[0] for n in robot.joint_names])
+
+    def set_state(self, q, v) -> None:
+        """Set MuJoCo's state from pinocchio's (q, v)."""
+        q, v = np.asarray(q, float), np.asarray(v, float)
+        d = self.data
+        d.qpos[:3] = q[:3]
+        d.qpos[3:7] = [q[6], q[3], q[4], q[5]]
+        d.qpos[self._qadr] = q[7:]
+        R = pin.Quaternion(q[6], q[3], q[4], q[5]).toRotationMatrix()
+        d.qvel[:3] = R @ v[:3]
+        d.qvel[3:6] = v[3:6]
+        d.qvel[self._vadr] = v[6:]
+        mujoco.mj_forward(self.model, d)
+
+    def state(self) -> tuple[np.ndarray, np.ndarray]:
+        """Pinocchio's (q, v) of MuJoCo's current state."""
+        d = self.data
+        quat_wxyz = d.qpos[3:7] / np.linalg.norm(d.qpos[3:7])
+        q = np.r_[d.qpos[:3], quat_wxyz[1:], quat_wxyz[0], d.qpos[self._qadr]]
+        R = pin.Quaternion(*quat_wxyz).toRotationMatrix()
+        v = np.r_[R.T @ d.qvel[:3], d.qvel[3:6], d.qvel[self._vadr]]
+        return q, v
+
+    def step(self, tau, substeps: int = 1) -> None:
+        """Apply joint torques `tau` (N m, the robot's joint order) for `substeps` physics steps."""
+        self.data.ctrl[:] = tau  # actuators were added in the robot's joint order
+        mujoco.mj_step(self.model, self.data, nstep=int(substeps))
+
+    def generalized_gravity(self, q) -> np.ndarray:
+        """MuJoCo's inverse dynamics at rest (constraints off), in pinocchio's coordinates."""
+        self.set_state(q, np.zeros(self.robot.nv))
+        saved = self.model.opt.disableflags
+        self.model.opt.disableflags |= mujoco.mjtDisableBit.mjDSBL_CONSTRAINT
+        self.data.qacc[:] = 0.0
+        mujoco.mj_inverse(self.model, self.data)
+        self.model.opt.disableflags = saved
+        f = self.data.qfrc_inverse
+        R = pin.Quaternion(q[6], q[3], q[4], q[5]).toRotationMatrix()
+        return np.r_[R.T @ f[:3], f[3:6], f[self._vadr]]
