@@ -5,9 +5,14 @@
 # (the hand starts 0.28 m from its goal, behind a wall), so the term would sit at its cap of 1
 # and φ would only see the effort. 600 m·steps (a mean error of 0.3 m) keeps it informative:
 # holding the start scores 0.92.
+# The error is weighted 3:1 against the effort, as the thesis' framework does for the iCub
+# (φ = −(3·err + effort)/4; Eq. 4.1 in the text weighs them 1:1). The reaching pose holds the
+# torso bent, which costs effort: at 1:1, φ ranked some motions hovering 7-10 cm from the goal
+# above ones that end on it; at 3:1, 4 of 10 seeds end within 3 cm instead of 2 (README).
 _target_: wbopt.objectives.ReachingFitness
 frame: ${tasks.r_hand.frame}
 goal: ${tasks.r_hand.goal}
 effort: sum_squares
 eps_max: 600.0    # m·steps
 u_max: 3.5e5      # N²m²
+error_weight: 3.0

@@ -7,3 +7,4 @@ targets:
 effort: sum_squares
 eps_max: 600.0   # m·steps
 u_max: 3.5e5
+error_weight: 1.0  # weight of the error terms against the effort: 1 = the thesis text (Eq. 4.1/4.2)

@@ -6,3 +6,4 @@ goal: ${tasks.ee.goal}
 effort: sum_squares
 eps_max: 2000.0   # m·steps: a mean error of 1 m
 u_max: 1.0e7      # N²m²
+error_weight: 1.0  # weight of the error terms against the effort: 1 = the thesis text (Eq. 4.1/4.2)

@@ -6,3 +6,4 @@ goal: ${tasks.ee.goal}
 effort: max_abs
 eps_max: 1000.0   # m·steps: a mean error of 1 m over 10 s at 10 ms
 u_max: 1000.0     # N m (the largest torque limit is 320 N m)
+error_weight: 1.0  # weight of the error terms against the effort: 1 = the thesis text (Eq. 4.1/4.2)
