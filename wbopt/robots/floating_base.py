@@ -49,6 +49,21 @@ class FloatingBaseRobot:
             q[7:] = joints
         return q
 
+    def placed_on(self, q, frame: str) -> np.ndarray:
+        """q with the root moved so that `frame` lies at the world origin with the world's axes:
+        a sole flat on the ground at (0, 0, 0), its x axis forward."""
+        if not self.model.existFrame(frame):
+            raise ConfigError("frame", frame, f"robot '{self.name}' has no such frame")
+        q = np.array(q, dtype=float)
+        pin.framesForwardKinematics(self.model, self.data, q)
+        oMf = self.data.oMf[self.model.getFrameId(frame)]
+        q[:7] = pin.SE3ToXYZQUAT(oMf.inverse() * pin.XYZQUATToSE3(q[:7]))
+        return q
+
+    def frame_placement(self, q, frame: str) -> pin.SE3:
+        pin.framesForwardKinematics(self.model, self.data, q)
+        return self.data.oMf[self.model.getFrameId(frame)].copy()
+
     def com(self, q) -> np.ndarray:
         """Centre of mass (m, world)."""
         return pin.centerOfMass(self.model, self.data, q).copy()
