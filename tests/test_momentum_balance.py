@@ -105,3 +105,29 @@ def test_bad_contacts_are_config_errors(icub):
     with pytest.raises(ConfigError) as err:
         MomentumBalance(icub, [{"frame": "nope", "half_x": 0.07, "half_y": 0.03}])
     assert str(err.value) == "controller.contacts.frame='nope': robot 'icub_floating' has no such frame"
+
+
+def balance(icub, duration=3.0):
+    from wbopt.sim.balance_rollout import BalanceRollout
+
+    boxes = [{"frame": c.frame, "half_size": [c.half_x, c.half_y, 0.005]} for c in FEET]
+    plant = MujocoPlant(icub, timestep=0.001, floor=True, contact_boxes=boxes)
+    return BalanceRollout(icub, plant, MomentumBalance(icub, FEET), [f"{c.frame}_box" for c in FEET],
+                          dt=0.01, duration=duration)
+
+
+@pytest.mark.parametrize("force,falls", [(30.0, False), (300.0, True)])
+def test_a_push_is_rejected_or_detected_as_a_fall(icub, force, falls):
+    """A forward push on the root for 0.2 s at t = 0.5 s: 30 N is absorbed, 300 N topples it."""
+    from wbopt.sim.balance_rollout import Push
+
+    q, qj = standing(icub)
+    c0 = icub.com(q)
+    traj = balance(icub).run(q, lambda t: (c0, np.zeros(3), np.zeros(3)), qj, Push((force, 0.0, 0.0), 0.5, 0.7))
+    if falls:
+        assert traj.status == "fell" and ("lost contact" in traj.reason or "below its start" in traj.reason)
+        assert 0.5 < traj.t[-1] < 3.0
+    else:
+        assert traj.status == "ok" and len(traj.t) == 300
+        assert np.linalg.norm(traj.com[-1] - c0) < 0.01  # back on its reference
+        assert np.all(traj.foot_normal[-1] > 50.0)
