@@ -3,7 +3,8 @@
     python analysis/bench_rollout.py [--repeats 15] [experiment=jaco_wall ...overrides]
 
 The parameters are the experiment's hand-tuned `baseline` where it has one, else its
-optimizer start point (e.g. experiment=icub_one_hand: the posture task alone), else all
+explicit optimizer start point (e.g. experiment=icub_two_hands: the posture task alone; for
+icub_one_hand pass it: 'optimizer.x0=[0,0,0,0,0,0,0,0,0,0,12,12,12,12,12]'), else all
 priorities at 0.5 (every weight in the middle of the box).
 
 Prints one JSON line: steps (control steps), substeps (physics steps per control step,
