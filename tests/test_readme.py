@@ -3,7 +3,7 @@
 The commands are read from the README's ```bash blocks (continuation lines joined, comments
 dropped); only the first two (install + default run, the tests) are left to CI itself. Each
 `wbopt` command keeps its experiments, optimizers, controllers and sweep folders but gets a
-budget of 4 rollouts of 0.2 s, at most 2 seeds per range and 2 optuna trials, the COCO runner one instance in
+budget of 4 rollouts of 0.2 s, at most 2 seeds per range or list and 2 optuna trials, the COCO runner one instance in
 dimension 2 at budget 2·n, so the analysis commands after them read real (small) run folders.
 """
 
@@ -37,6 +37,7 @@ def tiny(argv: list[str]) -> list[str]:
         kept = [re.sub(r"range\((\d+),\s*\d+\)", lambda m: f"range({m.group(1)},{int(m.group(1)) + 2})", a)
                 for a in kept]
         kept = [re.sub(r"^hydra.sweeper.n_trials=\d+$", "hydra.sweeper.n_trials=2", a) for a in kept]
+        kept = [re.sub(r"^seed=(\d+),(\d+)(,\d+)+$", r"seed=\1,\2", a) for a in kept]  # seed lists: the first two
         return [sys.executable, "-m", "wbopt.run.app", *kept, *TINY]
     if argv[0] == "python":
         args = argv[1:]
