@@ -5,7 +5,7 @@
 The iCub stands in the thesis' q_st on both soles under MomentumBalance, control at 10 ms
 over `substeps` MuJoCo steps. Prints JSON lines: per_step_us (median cost of one control step:
 the controller plus the physics steps), floor_per_step_us (the same number of mj_step calls plus
-the pinocchio terms the controller needs — computeAllTerms, ccrba, the contact Jacobians and
+the pinocchio terms the controller needs — computeAllTerms (centroidal momentum included), the contact Jacobians and
 J̇ν — alone, in the same run), their ratio; then the wrench QP's median solve time per solver
 on the QPs of that run; and the machine.
 """
@@ -38,8 +38,7 @@ FEET = [FlatContact("l_sole", 0.07, 0.03), FlatContact("r_sole", 0.07, 0.03)]
 
 def floor_step(robot, plant, q, v, fids, substeps: int) -> None:
     model, data = robot.model, robot.data
-    pin.computeAllTerms(model, data, q, v)
-    pin.ccrba(model, data, q, v)
+    pin.computeAllTerms(model, data, q, v)  # also the centroidal momentum
     pin.forwardKinematics(model, data, q, v, np.zeros(robot.nv))
     pin.updateFramePlacements(model, data)
     for fid in fids:

@@ -79,3 +79,25 @@ def finished_runs(root: Path):
         cfg = yaml.safe_load((folder / "config.yaml").read_text())
         best = json.loads((folder / "best.json").read_text())
         yield folder, cfg, best, pd.read_parquet(folder / "evaluations.parquet")
+
+
+_OLD_CONTROLLER_NAMES = {"RegularizedUF": "uf", "GHC": "ghc"}  # run folders written before the column
+
+
+def run_controller(cfg: dict, evaluations) -> str:
+    """The run's controller: the evaluations table's `controller` column, or, in run folders
+    written before it existed, the config's `_target_` class."""
+    if "controller" in evaluations.columns and len(evaluations) and evaluations["controller"].iloc[0]:
+        return str(evaluations["controller"].iloc[0])
+    target = str((cfg.get("controller") or {}).get("_target_", "?")).rsplit(".", 1)[-1]
+    return _OLD_CONTROLLER_NAMES.get(target, target.lower())
+
+
+def fitness_floor(cfg: dict, best: dict) -> float:
+    """φ's lower bound, which a run without a feasible best counts: best.json's `fitness_floor`,
+    or for run folders written before it, −(w·K + 1)/(w + 1) from the config (K targets, weight w)."""
+    if "fitness_floor" in best:
+        return float(best["fitness_floor"])
+    fit = cfg.get("fitness") or {}
+    k, w = len(fit.get("targets") or [None]), float(fit.get("error_weight", 1.0))
+    return -(w * k + 1.0) / (w + 1.0)

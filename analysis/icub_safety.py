@@ -22,9 +22,10 @@ import numpy as np
 import pandas as pd
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))  # run as a script
-from common import dir_and_out, finished_runs, markdown_section, quartiles, save_csv, save_figure  # noqa: E402
+from common import (dir_and_out, finished_runs, fitness_floor, markdown_section, quartiles,  # noqa: E402
+                    save_csv, save_figure)
 
-EXPERIMENTS = {"icub_one_hand": -1.0, "icub_two_hands": -1.5}  # experiment → fitness floor
+EXPERIMENTS = ("icub_one_hand", "icub_two_hands")
 
 
 def load(root: Path) -> tuple[pd.DataFrame, dict]:
@@ -38,7 +39,7 @@ def load(root: Path) -> tuple[pd.DataFrame, dict]:
         if exp not in EXPERIMENTS:
             continue
         violated = verified.get(folder.name, sum(g > 0 for g in best["constraints"].values()))
-        method, floor = cfg["optimizer"]["name"], EXPERIMENTS[exp]
+        method, floor = cfg["optimizer"]["name"], fitness_floor(cfg, best)
         rows.append({"experiment": exp, "method": method, "seed": int(cfg["seed"]), "folder": str(folder),
                      "final_fitness": best["fitness"] if best["feasible"] else floor,
                      "best_violates": violated > 0, "violations_source": "verify" if verified else "best.json",

@@ -20,10 +20,9 @@ import pandas as pd
 from scipy.stats import ks_2samp
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))  # run as a script
-from common import dir_and_out, finished_runs, markdown_section, save_csv, save_figure  # noqa: E402
+from common import dir_and_out, finished_runs, markdown_section, run_controller, save_csv, save_figure  # noqa: E402
 
 COLLISION = -1.0  # the thesis' fitness of a colliding solution
-CONTROLLERS = {"RegularizedUF": "uf", "GHC": "ghc"}
 THESIS = {"uf": "−0.0373 ± 0.0320, 90 %, 3.7e3 ± 2.4e2 s", "ghc": "−0.0735 ± 0.0946, 75 %, 3.9e4 ± 2.2e3 s"}
 
 
@@ -32,7 +31,7 @@ def load(root: Path) -> tuple[pd.DataFrame, dict]:
     for folder, cfg, best, ev in finished_runs(root):
         if cfg.get("experiment_name") != "lwr_table":
             continue
-        controller = CONTROLLERS.get(cfg["controller"]["_target_"].rsplit(".", 1)[-1], cfg["controller"]["_target_"])
+        controller = run_controller(cfg, ev)
         final = best["fitness"] if best["feasible"] else COLLISION
         rows.append({"controller": controller, "seed": int(ev["seed"].iloc[0]), "final_fitness": final,
                      "collision_free": bool(best["feasible"]), "evaluations": len(ev),

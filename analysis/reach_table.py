@@ -38,11 +38,10 @@ import numpy as np
 import pandas as pd
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))  # run as a script
-from common import finished_runs, markdown_section, quartiles, save_csv, save_text  # noqa: E402
+from common import (finished_runs, fitness_floor, markdown_section, quartiles, run_controller,  # noqa: E402
+                    save_csv, save_text)
 
-CONTROLLERS = {"RegularizedUF": "uf", "GHC": "ghc"}
 DEFAULT_TOL, ICUB_TOL = 0.02, 0.03  # m
-NO_FEASIBLE = -1.0  # φ of a run without a feasible best (one fitness target)
 DASH = "—"
 # The thesis' numbers, looked up by "experiment/controller", then by "experiment".
 THESIS = {
@@ -63,23 +62,12 @@ def default_tolerance(experiment: str) -> float:
     return ICUB_TOL if experiment.startswith("icub") else DEFAULT_TOL
 
 
-def controller_name(cfg: dict) -> str:
-    target = str((cfg.get("controller") or {}).get("_target_", "?")).rsplit(".", 1)[-1]
-    return CONTROLLERS.get(target, target.lower())
-
-
 def fitness_goals(cfg: dict) -> list:
     """[(frame, goal)] of the fitness: `fitness.goal`, or one per `fitness.targets`."""
     fit = cfg.get("fitness") or {}
     if fit.get("targets"):
         return [(t.get("frame", f"target {k}"), t.get("goal")) for k, t in enumerate(fit["targets"])]
     return [(fit.get("frame", "hand"), fit.get("goal"))]
-
-
-def fitness_floor(cfg: dict) -> float:
-    """φ's lower bound: −½ per tracking term plus −½ for the effort (−1 with one target, −1.5 with two)."""
-    targets = (cfg.get("fitness") or {}).get("targets")
-    return -0.5 * (len(targets) + 1) if targets else NO_FEASIBLE
 
 
 def x0_label(x0) -> str:
@@ -138,11 +126,11 @@ def load(root: Path) -> pd.DataFrame:
         if cfg.get("problem") is not None:  # analytic benchmark: no robot, no hand
             continue
         opt = cfg.get("optimizer") or {}
-        floor = fitness_floor(cfg)
+        floor = fitness_floor(cfg, best)
         base = folder / "baseline.json"
         collides = verify(folder) if verify else None
         rows.append({
-            "folder": str(folder), "experiment": cfg.get("experiment_name"), "controller": controller_name(cfg),
+            "folder": str(folder), "experiment": cfg.get("experiment_name"), "controller": run_controller(cfg, ev),
             "optimizer": opt.get("name"), "x0": x0_label(opt.get("x0")), "restarts": int(opt.get("restarts", 1) or 1),
             "seed": int(cfg.get("seed", 0)), "evaluations": len(ev), "feasible": bool(best.get("feasible")),
             "phi": float(best["fitness"]) if best.get("feasible") else floor, "floor": floor,

@@ -5,29 +5,31 @@ import subprocess
 import sys
 from pathlib import Path
 
-import pytest
 
 ROOT = Path(__file__).resolve().parents[1]
 
 
-def test_bench_rollout_counts_physics_substeps_in_its_floor():
-    res = subprocess.run([sys.executable, str(ROOT / "analysis" / "bench_rollout.py"), "--repeats", "1",
-                          "experiment=jaco_wall", "sim.duration=0.2", "sim.physics_dt=0.001"],
+def bench(script, *args):
+    res = subprocess.run([sys.executable, "-W", "ignore", str(ROOT / "analysis" / script), *args],
                          capture_output=True, text=True, timeout=300)
     assert res.returncode == 0, res.stderr[-2000:]
-    out = json.loads(res.stdout.strip().splitlines()[-1])
-    assert out["steps"] == 20 and out["substeps"] == 10 and out["rollout_status"] == "ok"
-    assert out["per_step_us"] > 0 and out["floor_per_step_us"] > 0
-    assert out["ratio"] == pytest.approx(out["per_step_us"] / out["floor_per_step_us"], abs=0.01)
+    return [json.loads(line) for line in res.stdout.strip().splitlines() if line.startswith("{")]
 
 
-def test_bench_balance_prints_its_floor_ratio_and_every_solver():
-    res = subprocess.run([sys.executable, "-W", "ignore", str(ROOT / "analysis" / "bench_balance.py"),
-                          "--steps", "20", "--repeats", "1"], capture_output=True, text=True, timeout=300)
-    assert res.returncode == 0, res.stderr[-2000:]
-    lines = [json.loads(line) for line in res.stdout.strip().splitlines()]
-    head = lines[0]
-    assert head["steps"] == 20 and head["substeps"] == 10 and head["floor_per_step_us"] > 0
-    assert head["ratio"] == pytest.approx(head["per_step_us"] / head["floor_per_step_us"], abs=0.01)
-    assert [line["solver"] for line in lines[1:]] == ["daqp", "proxqp", "quadprog", "osqp"]
-    assert all(line["qps"] == 20 and line["wrench_qp_us"] > 0 for line in lines[1:])
+def test_bench_rollout_counts_physics_substeps_in_its_floor():
+    one = bench("bench_rollout.py", "--repeats", "3", "experiment=jaco_wall", "sim.duration=0.5")[-1]
+    ten = bench("bench_rollout.py", "--repeats", "3", "experiment=jaco_wall", "sim.duration=0.5",
+                "sim.physics_dt=0.001")[-1]
+    assert one["steps"] == ten["steps"] == 50 and (one["substeps"], ten["substeps"]) == (1, 10)
+    assert ten["rollout_status"] == "ok"
+    # ABA ten times instead of once per control step: the floor grows several-fold (measured 4.9×)
+    assert ten["floor_per_step_us"] > 2.5 * one["floor_per_step_us"]
+
+
+def test_bench_balance_counts_the_mujoco_steps_in_its_floor_and_times_every_solver():
+    one = bench("bench_balance.py", "--steps", "20", "--repeats", "3", "--substeps", "1")
+    ten = bench("bench_balance.py", "--steps", "20", "--repeats", "3", "--substeps", "10")
+    assert ten[0]["steps"] == 20 and (one[0]["substeps"], ten[0]["substeps"]) == (1, 10)
+    assert ten[0]["floor_per_step_us"] > 1.5 * one[0]["floor_per_step_us"]  # ten mj_step calls, not one (measured 2.6×)
+    assert [line["solver"] for line in ten[1:]] == ["daqp", "proxqp", "quadprog", "osqp"]
+    assert all(line["qps"] == 20 and line["wrench_qp_us"] > 0 for line in ten[1:])

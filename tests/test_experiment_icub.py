@@ -56,7 +56,11 @@ def test_two_hand_fitness_is_eq_4_2(jaco):
     traj = Trajectory(np.arange(4.0), np.zeros((4, 6)), np.zeros((4, 6)), tau, np.zeros((4, 1)), pts)
     assert f.value(traj, pts) == pytest.approx(-0.5 * (0.4 + 0.0 + 0.96))
     traj.status = "diverged"
-    assert f.value(traj, pts) == -1.5
+    assert f.value(traj, pts) == -1.5 == f.floor
+    w3 = MultiReachingFitness(jaco, [{"frame": "j2s6s200_end_effector", "goal": [0, 0, 0]},
+                                     {"frame": "j2s6s200_link_4", "goal": [0, 0, 1]}], eps_max=10.0, u_max=100.0,
+                              error_weight=3.0)
+    assert w3.value(traj, pts) == w3.floor == pytest.approx(-(3 * 2 + 1) / 4)  # what the tables count
 
 
 def test_cca_reaches_feasibility_from_a_random_start():
@@ -85,7 +89,7 @@ def test_safety_study_end_to_end(tmp_path):
     res = subprocess.run([sys.executable, "-m", "wbopt.run.verify", str(out)], capture_output=True, text=True,
                          timeout=600)
     assert res.returncode == 0, res.stderr
-    assert "| icub_two_hands | RegularizedUF | cca | 2 | 82 | 0 |" in res.stdout
+    assert "| icub_two_hands | uf | cca | 2 | 82 | 0 |" in res.stdout
     res = subprocess.run([sys.executable, str(ROOT / "analysis" / "icub_safety.py"), str(out)],
                          capture_output=True, text=True, timeout=300)
     assert res.returncode == 0, res.stderr

@@ -37,5 +37,5 @@ def test_reaching_with_the_hand_task_alone_hits_the_wall(exp):
 def test_hand_tuned_profile_is_feasible_and_reaches(exp, cfg):
     ev = exp.problem.evaluate(baseline_params(cfg, exp.problem))
     assert ev.feasible and ev.status == "ok"
-    assert ev.final_error < 0.02
-    assert ev.fitness == pytest.approx(-0.26410, abs=1e-4)  # recorded; README quotes it
+    assert ev.final_error < 1e-3  # measured 0.08 mm
+    assert ev.fitness == pytest.approx(-0.26410, abs=1e-4)  # a regression value, recorded; README quotes it

@@ -120,13 +120,13 @@ def test_lwr_table_study_end_to_end(tmp_path):
     assert res.returncode == 0, res.stderr
     s = pd.read_csv(tmp_path / "lwr_table.csv").set_index("controller")
     assert list(s.index) == ["ghc", "uf"] and (s["runs"] == 2).all()
-    assert ((s["fitness_mean"] >= -1) & (s["fitness_mean"] <= 0)).all()
     finals = {c: [] for c in ("uf", "ghc")}  # recomputed from the run folders: φ of the best, -1 if it collides
     for best_path in out.rglob("best.json"):
         best = json.loads(best_path.read_text())
         controller = "ghc" if "ghc" in yaml.safe_load((best_path.parent / "config.yaml").read_text())["controller"]["_target_"].lower() else "uf"
         finals[controller].append(best["fitness"] if best["feasible"] else -1.0)
-    assert s.loc["uf", "fitness_mean"] == pytest.approx(np.mean(finals["uf"]), abs=1e-12)
+    for c in ("uf", "ghc"):
+        assert s.loc[c, "fitness_mean"] == pytest.approx(np.mean(finals[c]), abs=1e-12)
     assert s["ks_p_value"].iloc[0] == pytest.approx(ks_2samp(finals["uf"], finals["ghc"]).pvalue, abs=1e-12)
     assert "Kolmogorov" in res.stdout and (tmp_path / "lwr_table.png").stat().st_size > 1000
 
@@ -154,7 +154,7 @@ def test_rb_benchmarks_through_study_381(tmp_path):
     v = pd.read_csv(out / "verify.csv")
     assert len(v) == 4 and (v["fitness_diff"] == 0).all()
     assert (v.loc[v["method"] == "cca", "violated"] == 0).all()
-    assert "| rb2 | RegularizedUF | cca | 1 | 51 | 0 |" in res.stdout
+    assert "| rb2 | uf | cca | 1 | 51 | 0 |" in res.stdout
     # a best.json that claims what the simulation does not give is caught
     best = next(p for p in out.rglob("best.json") if "cca" in str(p))
     b = json.loads(best.read_text())

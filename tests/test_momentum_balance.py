@@ -7,7 +7,7 @@ import pinocchio as pin
 import pytest
 import yaml
 
-from wbopt.controllers.momentum_balance import FlatContact, MomentumBalance, contact_rows
+from wbopt.controllers.momentum_balance import FlatContact, MomentumBalance
 from wbopt.errors import ConfigError
 from wbopt.robots import load_floating_urdf_robot
 from wbopt.sim.mujoco_plant import MujocoPlant
@@ -39,7 +39,7 @@ def test_placed_on_puts_both_soles_flat_on_the_floor(icub):
     np.testing.assert_allclose(icub.com(q), [0.0363, -0.0681, 0.4800], atol=1e-4)  # reference: about (0.036, 0.48)
 
 
-def test_standing_for_5_s_keeps_the_com_within_1_cm_and_the_wrenches_in_their_cones(icub):
+def test_standing_for_5_s_keeps_the_com_within_1_mm_and_the_wrenches_in_their_cones(icub):
     q, qj = standing(icub)
     boxes = [{"frame": c.frame, "half_size": [c.half_x, c.half_y, 0.005]} for c in FEET]
     plant = MujocoPlant(icub, timestep=0.001, floor=True, contact_boxes=boxes)
@@ -50,13 +50,15 @@ def test_standing_for_5_s_keeps_the_com_within_1_cm_and_the_wrenches_in_their_co
     for _ in range(500):  # 5 s: control at 10 ms, physics at 1 ms (zero-order hold)
         qk, vk = plant.state()
         tau = ctrl.torque(qk, vk, (c0, np.zeros(3), np.zeros(3)), qj)
-        for c, f in zip(FEET, ctrl.last_wrenches):  # the QP's wrenches: inside every cone row
-            C, d = contact_rows(icub.frame_placement(qk, c.frame).rotation, c, ctrl.mu, ctrl.mu_t, ctrl.f_min)
-            assert np.all(C @ f <= d + 1e-6)
+        for c, f in zip(FEET, ctrl.last_wrenches):  # the QP's wrenches, checked by hand (the soles are level)
+            fx, fy, fz, mx, my, mz = f
+            assert fz >= ctrl.f_min - 1e-6 and max(abs(fx), abs(fy)) <= ctrl.mu * fz + 1e-6
+            assert abs(mx) <= c.half_y * fz + 1e-6 and abs(my) <= c.half_x * fz + 1e-6  # CoP inside the sole
+            assert abs(mz) <= ctrl.mu_t * fz + 1e-6
         assert np.all(np.abs(tau) <= icub.effort + 1e-9)
         plant.step(tau, 10)
         worst = max(worst, np.linalg.norm(icub.com(plant.state()[0]) - c0))
-    assert worst < 0.01
+    assert worst < 1e-3  # measured 0.49 mm
     weight = icub.mass * 9.81
     measured = [plant.contact_wrenches(f"{c.frame}_box") for c in FEET]  # MuJoCo's contact forces
     assert sum(w[2] for w in measured) == pytest.approx(weight, rel=0.01)
@@ -74,6 +76,7 @@ def test_the_wrenches_meet_the_momentum_rate_and_the_torques_the_contact_dynamic
     ctrl = MomentumBalance(icub, FEET)
     tau = ctrl.torque(q, v, (c0, np.zeros(3), np.zeros(3)), qj)
     assert ctrl.momentum_tracked  # ḣ* inside the cones: met exactly
+    assert np.all(np.abs(tau) < icub.effort)  # unsaturated, so the contact dynamics hold exactly
     f = ctrl.last_wrenches.reshape(-1)
     model, data = icub.model, icub.data
     pin.computeAllTerms(model, data, q, v)
@@ -85,17 +88,16 @@ def test_the_wrenches_meet_the_momentum_rate_and_the_torques_the_contact_dynamic
         p = icub.frame_placement(q, c.frame).translation
         total += np.r_[fi[:3], np.cross(p - x, fi[:3]) + fi[3:]]
     np.testing.assert_allclose(total + np.r_[0, 0, -icub.mass * 9.81, 0, 0, 0], hdot, atol=1e-6)
-    if np.all(np.abs(tau) < icub.effort):  # unsaturated: the contacts do not accelerate
-        pin.computeAllTerms(model, data, q, v)
-        M = np.triu(data.M) + np.triu(data.M, 1).T
-        pin.forwardKinematics(model, data, q, v, np.zeros(icub.nv))
-        pin.updateFramePlacements(model, data)
-        Jc = np.vstack([pin.getFrameJacobian(model, data, model.getFrameId(c.frame), pin.LOCAL_WORLD_ALIGNED)
-                        for c in FEET])
-        drift = np.concatenate([pin.getFrameClassicalAcceleration(model, data, model.getFrameId(c.frame),
-                                                                  pin.LOCAL_WORLD_ALIGNED).vector for c in FEET])
-        nudot = np.linalg.solve(M, np.r_[np.zeros(6), tau] + Jc.T @ f - data.nle)
-        np.testing.assert_allclose(Jc @ nudot + drift, 0.0, atol=1e-4)
+    pin.computeAllTerms(model, data, q, v)
+    M = np.triu(data.M) + np.triu(data.M, 1).T
+    pin.forwardKinematics(model, data, q, v, np.zeros(icub.nv))
+    pin.updateFramePlacements(model, data)
+    Jc = np.vstack([pin.getFrameJacobian(model, data, model.getFrameId(c.frame), pin.LOCAL_WORLD_ALIGNED)
+                    for c in FEET])
+    drift = np.concatenate([pin.getFrameClassicalAcceleration(model, data, model.getFrameId(c.frame),
+                                                              pin.LOCAL_WORLD_ALIGNED).vector for c in FEET])
+    nudot = np.linalg.solve(M, np.r_[np.zeros(6), tau] + Jc.T @ f - data.nle)
+    np.testing.assert_allclose(Jc @ nudot + drift, 0.0, atol=1e-4)  # the contacts do not accelerate
 
 
 def test_bad_contacts_are_config_errors(icub):
@@ -116,9 +118,10 @@ def balance(icub, duration=3.0):
                           dt=0.01, duration=duration)
 
 
-@pytest.mark.parametrize("force,falls", [(30.0, False), (300.0, True)])
+@pytest.mark.parametrize("force,falls", [(30.0, False), (100.0, True), (300.0, True)])
 def test_a_push_is_rejected_or_detected_as_a_fall(icub, force, falls):
-    """A forward push on the root for 0.2 s at t = 0.5 s: 30 N is absorbed, 300 N topples it."""
+    """A forward push on the root for 0.2 s at t = 0.5 s: 30 N moves the CoM ~3 cm and is absorbed,
+    100 N and 300 N topple it."""
     from wbopt.sim.balance_rollout import Push
 
     q, qj = standing(icub)
@@ -129,5 +132,6 @@ def test_a_push_is_rejected_or_detected_as_a_fall(icub, force, falls):
         assert 0.5 < traj.t[-1] < 3.0
     else:
         assert traj.status == "ok" and len(traj.t) == 300
+        assert 0.02 < np.abs(traj.com[:, 0] - c0[0]).max() < 0.05  # the push moved it (measured 3.2 cm)
         assert np.linalg.norm(traj.com[-1] - c0) < 0.01  # back on its reference
         assert np.all(traj.foot_normal[-1] > 50.0)

@@ -19,5 +19,5 @@ sim:
   dt: 0.01
   duration: 10.0     # s, the framework's tf
   q0_deg: [-90, 90, 0, -90, 0, 90, 0]   # the framework's qz (MdlLBR4p "ready pose"), at rest
-# A collision is infeasible: death-penalty cmaes ranks it last, as the thesis' φ = -1 does,
-# and the analysis scores a run whose best collides φ = -1.
+# A collision is infeasible: cca (the default) never keeps it, death-penalty cmaes (optimizer=cmaes)
+# ranks it last, as the thesis' φ = -1 does, and the analysis scores a run whose best collides φ = -1.

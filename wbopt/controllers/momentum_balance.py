@@ -87,8 +87,7 @@ class MomentumBalance:
         """`com_ref` = (x_d, ẋ_d, ẍ_d) (m, m/s, m/s²); `posture_ref` = joint angles (rad)."""
         model, data = self.robot.model, self.robot.data
         nv, k = self.robot.nv, len(self.contacts)
-        pin.computeAllTerms(model, data, q, v)  # M, nle, J, com, vcom
-        pin.ccrba(model, data, q, v)  # hg (about the CoM)
+        pin.computeAllTerms(model, data, q, v)  # M, nle, J, com, vcom and hg (about the CoM)
         M = data.M
         M = np.triu(M) + np.triu(M, 1).T
         h = data.nle.copy()

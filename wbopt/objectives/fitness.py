@@ -56,9 +56,11 @@ class ReachingFitness:
         """(tracking error Σ‖p − p*‖ in m·steps, effort U)."""
         return self.tracking_error(points[:, 0]), self.effort_of(traj)
 
+    floor = -1.0  # φ of an unfinished rollout, the lowest φ there is
+
     def value(self, traj, points: np.ndarray) -> float:
         if not traj.ok:
-            return -1.0
+            return self.floor
         err, effort = self.terms(traj, points)
         w = self.error_weight
         return -(w * min(1.0, err / self.eps_max) + min(1.0, effort / self.u_max)) / (w + 1.0)
@@ -83,10 +85,16 @@ class MultiReachingFitness:
         self.goals = [p.goal for p in self.parts]
         self.goal = self.goals[0]
 
+    @property
+    def floor(self) -> float:
+        """φ of an unfinished rollout, the lowest φ there is: −(w·K + 1)/(w + 1)."""
+        w = self.parts[0].error_weight
+        return -(w * len(self.parts) + 1.0) / (w + 1.0)
+
     def value(self, traj, points: np.ndarray) -> float:
         first = self.parts[0]  # all parts share ε_max, u_max, the effort measure and w
         w = first.error_weight
         if not traj.ok:
-            return -(w * len(self.parts) + 1.0) / (w + 1.0)
+            return self.floor
         tracking = sum(min(1.0, p.tracking_error(points[:, k]) / first.eps_max) for k, p in enumerate(self.parts))
         return -(w * tracking + min(1.0, first.effort_of(traj) / first.u_max)) / (w + 1.0)

@@ -105,13 +105,13 @@ class LinkCollisionCheck:
     def check(self, traj) -> LinkCollisionResult:
         """Minimum distance per (link, obstacle) over the trajectory's steps (every `stride`-th)."""
         steps = self._steps(traj.q)
-        R, p = self._placements(traj.q, steps)
+        poses = self._placements(traj.q, steps)
         n_links, n_obs = len(self.links), len(self.boxes)
         dist, time = np.full((n_links, n_obs), np.inf), np.full((n_links, n_obs), np.nan)
         for g, geom in enumerate(self.geom.geometryObjects):
             link = self._link_index[g]
             for k, (_, box, box_pose) in enumerate(self.boxes):
-                d, s = self._min_distance(geom.geometry, self._bounds[g], R[:, g], p[:, g], box, box_pose)
+                d, s = self._min_distance(geom.geometry, self._bounds[g], poses[g], box, box_pose)
                 if d < dist[link, k]:
                     dist[link, k], time[link, k] = d, traj.t[steps[s]]
         return LinkCollisionResult(self.links, self.obstacle_names, self.geometry, dist, time, len(steps))
@@ -123,30 +123,30 @@ class LinkCollisionCheck:
         steps = np.unique(np.append(np.arange(0, len(q), self.stride), len(q) - 1))
         return steps[np.all(np.isfinite(q[steps]), axis=1)]
 
-    def _placements(self, q: np.ndarray, steps: np.ndarray):
-        """World rotation (S, G, 3, 3) and position (S, G, 3) of every geometry at each step."""
-        G = self.geom.ngeoms
-        R, p = np.empty((len(steps), G, 3, 3)), np.empty((len(steps), G, 3))
-        for s, row in enumerate(steps):
+    def _placements(self, q: np.ndarray, steps: np.ndarray) -> list[list]:
+        """World pose (coal.Transform3s) of every geometry g at each checked step s: [g][s],
+        built once and shared by every obstacle."""
+        poses = [[] for _ in range(self.geom.ngeoms)]
+        for row in steps:
             pin.forwardKinematics(self.model, self.data, q[row])
             pin.updateGeometryPlacements(self.model, self.data, self.geom, self.gdata)
             for g, M in enumerate(self.gdata.oMg):
-                R[s, g], p[s, g] = M.rotation, M.translation
-        return R, p
+                poses[g].append(coal.Transform3s(M.rotation, M.translation))
+        return poses
 
     @staticmethod
-    def _min_distance(shape, bound, R, p, box, box_pose) -> tuple[float, int]:
+    def _min_distance(shape, bound, poses, box, box_pose) -> tuple[float, int]:
         """Exact min over steps of dist(shape, box) and its step, pruned by the bound's distances."""
         req, res = coal.DistanceRequest(), coal.DistanceResult()
 
         def distance(geometry, s):
             res.clear()
-            return coal.distance(geometry, coal.Transform3s(R[s], p[s]), box, box_pose, req, res)
+            return coal.distance(geometry, poses[s], box, box_pose, req, res)
 
         if bound is None:  # a convex primitive: its own distance is exact
-            d = np.array([distance(shape, s) for s in range(len(p))])
+            d = np.array([distance(shape, s) for s in range(len(poses))])
             return (float(d.min()), int(d.argmin())) if len(d) else (np.inf, -1)
-        lower = np.array([distance(bound, s) for s in range(len(p))])
+        lower = np.array([distance(bound, s) for s in range(len(poses))])
         best, best_step = np.inf, -1
         for s in np.argsort(lower, kind="stable"):
             if lower[s] >= best:  # hull ⊇ mesh, so no later step can come closer

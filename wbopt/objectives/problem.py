@@ -105,9 +105,11 @@ class RolloutProblem:
         return [float(np.linalg.norm(traj.points[-1, k] - goal)) for k, goal in enumerate(self.fitness.goals)]
 
     def record(self, x) -> BestRecord:
-        """x re-simulated: its evaluation, the final distance of every fitness frame, the trajectory."""
+        """x re-simulated: its evaluation, the final distance of every fitness frame, φ's floor
+        (what the tables count for a run without a feasible best), the trajectory."""
         traj = self.simulate(x)
-        return BestRecord(self.assess(traj), {"final_errors_m": self.final_errors(traj)},
+        return BestRecord(self.assess(traj), {"final_errors_m": self.final_errors(traj),
+                                              "fitness_floor": self.fitness.floor},
                           {"best_trajectory": (self.trajectory_table(traj), ("parquet", "csv")),
                            "limits": (limits_table(self.rollout.robot), ("csv",))})
 

@@ -72,15 +72,6 @@ class FloatingBaseRobot:
         """h = [linear (kg m/s), angular about the CoM (kg m²/s)], world axes."""
         return np.array(pin.computeCentroidalMomentum(self.model, self.data, q, v).vector)
 
-    def frame_jacobian(self, q, frame: str) -> np.ndarray:
-        """6×nv Jacobian of `frame` (linear; angular), world-aligned axes at the frame's origin."""
-        if not self.model.existFrame(frame):
-            raise ConfigError("frame", frame, f"robot '{self.name}' has no such frame")
-        pin.computeJointJacobians(self.model, self.data, q)
-        pin.updateFramePlacements(self.model, self.data)
-        return pin.getFrameJacobian(self.model, self.data, self.model.getFrameId(frame),
-                                    pin.LOCAL_WORLD_ALIGNED).copy()
-
 
 def load_floating_urdf_robot(name: str, urdf: str, distribution: str = "example-robot-data", *,
                              keep_joints: list[str], inertia_radius: float = 0.03) -> FloatingBaseRobot:

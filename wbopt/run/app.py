@@ -49,10 +49,12 @@ for _name, _resolver in (("wbopt_suffix", _suffix), ("wbopt_run_name", _run_name
 
 def best_fitness(out_dir: Path) -> float:
     """The task's value for a sweeper: the best feasible φ, −inf without one, NaN if the run failed."""
+    from wbopt.run.tables import read_json
+
     best = out_dir / "best.json"
     if not best.exists():
         return math.nan
-    record = json.loads(best.read_text())
+    record = read_json(best)
     return float(record["fitness"]) if record["feasible"] else -math.inf
 
 
@@ -105,7 +107,7 @@ def main() -> None:
     argv = sys.argv[1:]
     parser, args = parse_args(argv)
     if not is_info_request(args):
-        error = precheck(argv)
+        error = precheck(args, argv)
         if error is not None:
             print(f"wbopt: error: {error}", file=sys.stderr)
             sys.exit(2)

@@ -113,15 +113,14 @@ def _config_key(cfg: DictConfig) -> str:
     return repr(plain)
 
 
-def precheck(argv: list[str]) -> str | None:
-    """Compose, validate and build every job of the command line; a one-line error or None."""
+def precheck(args: argparse.Namespace, argv: list[str]) -> str | None:
+    """Compose, validate and build every job of the parsed command line; a one-line error or None."""
     from wbopt.errors import ConfigError
     from wbopt.run.build import prepare
     from wbopt.run.validate import validate_config
 
     label = ""
     try:
-        _, args = parse_args(argv)
         built: set[str] = set()
         for label, cfg in job_configs(args):
             validate_config(cfg)
@@ -131,8 +130,6 @@ def precheck(argv: list[str]) -> str | None:
                 built.add(key)
     except ConfigError as exc:
         return label + str(exc)
-    except SystemExit:  # argparse already printed its one-line usage error
-        return "could not parse the command line (see above)"
     except Exception as exc:  # noqa: BLE001 - Hydra/OmegaConf composition errors, on one line
         return label + composition_message(exc, argv)
     return None

@@ -1,5 +1,5 @@
 # Joint and torque limits, and 5 cm between the wall and the forearm, wrist and hand
-# (12 + 12 + ... check points; g <= 0 is feasible).
+# (7 × 2 joint + 7 × 2 torque limits + 6 check points + rollout_diverged = 35; g <= 0 is feasible).
 joint_limits:
   _target_: wbopt.objectives.JointPositionLimits
   margin_deg: 0.0
