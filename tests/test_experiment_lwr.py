@@ -10,6 +10,7 @@ import numpy as np
 import pandas as pd
 import pytest
 import yaml
+from omegaconf import OmegaConf
 from scipy.stats import ks_2samp
 
 from tests.conftest import compose_config
@@ -162,3 +163,18 @@ def test_rb_benchmarks_through_study_381(tmp_path):
     best.write_text(json.dumps(b))
     res = subprocess.run(verify, capture_output=True, text=True, timeout=300)
     assert res.returncode == 1 and "fitness differs by 0.01" in res.stderr
+
+
+def test_idle_start_is_feasible_for_both_controllers():
+    """optimizer.x0=idle: UF all α = 0 (no task acts), GHC all α_ij = 1 (every task in the other's
+    null space); with all α_ij = 0 the GHC adds both tasks and drives the flange into the plate."""
+    from wbopt.run.build import start_point
+
+    for controller, alpha in (("uf", 0.0), ("ghc", 1.0)):
+        p = problem_of("experiment=lwr_table", f"controller={controller}", "sim.duration=2.0")
+        cfg = OmegaConf.create({"optimizer": {"x0": "idle"}})
+        x0 = start_point(cfg, p, np.random.default_rng(0))
+        np.testing.assert_array_equal(x0, p.bounds[1] if alpha else p.bounds[0])
+        ev = p.evaluate(x0)
+        assert ev.status == "ok" and ev.feasible, controller
+    assert not p.evaluate(p.bounds[0]).feasible  # the GHC's α = 0

@@ -64,3 +64,15 @@ def test_bad_values():
     with pytest.raises(ConfigError) as err:
         RBFPriority(n_tasks=1, duration=2.0, lower=3, upper=1)
     assert str(err.value) == "parametrization.upper=1: must be > lower (3)"
+
+
+def test_constant_inverts_the_squash_and_is_exact_at_the_bounds():
+    p = RBFPriority(n_tasks=4, duration=10.0, scale=0.7, lower=-2.0, upper=9.0)
+    alpha = np.array([0.0, 0.25, 0.9, 1.0])
+    theta = p.constant(alpha)
+    assert theta.shape == (20,)
+    np.testing.assert_array_equal(theta[:5], -2.0)
+    np.testing.assert_array_equal(theta[15:], 9.0)
+    np.testing.assert_allclose(p.values(theta, np.linspace(0, 10, 41)), np.tile(alpha, (41, 1)), atol=1e-12)
+    with pytest.raises(ValueError, match=r"expected 4 priorities in \[0, 1\]"):
+        p.constant([0.0, 0.5, 1.2, 0.0])

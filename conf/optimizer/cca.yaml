@@ -1,5 +1,6 @@
 name: cca
-x0: lower        # lower (all priorities 0: feasible), center, random, baseline, or a list
+x0: lower        # lower (all weights at the box's lower end), center, random, idle (the controller's
+                 # holding priorities: UF all 0, GHC all 1), baseline, or a list
 make:
   _target_: wbopt.optim.OnePlusOneCCA
   _partial_: true

@@ -39,6 +39,14 @@ class Controller(ABC):
     def priority_names(self) -> list[str]:
         """One name per priority signal α_k the controller consumes, in order."""
 
+    @property
+    def idle_priorities(self) -> np.ndarray:
+        """Priorities under which the controller only holds the robot (optimizer.x0: idle).
+
+        All 0 by default: no task acts (the UF then compensates gravity and damps).
+        """
+        return np.zeros(len(self.priority_names))
+
     def torque(self, q: np.ndarray, v: np.ndarray, t: float, alpha: np.ndarray) -> np.ndarray:
         """Joint torques (N m) at state (q, q̇) and time t (s) under priorities α."""
         update_kinematics(self.robot, q, v)

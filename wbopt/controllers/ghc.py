@@ -73,6 +73,12 @@ class GHC(Controller):
         """α_ij as '<task i>_under_<task j>': how far task i is projected into j's null space."""
         return [f"{self.tasks[i].name}_under_{self.tasks[j].name}" for i, j in self._pairs]
 
+    @property
+    def idle_priorities(self) -> np.ndarray:
+        """All α_ij = 1: every task projected into every other's null space, so none moves the
+        robot where the others do not allow it (α = 0 would instead add all tasks at once)."""
+        return np.ones(len(self._pairs))
+
     def priority_matrix(self, alpha) -> np.ndarray:
         a = np.asarray(alpha, dtype=float).reshape(-1)
         if a.size != len(self._pairs):

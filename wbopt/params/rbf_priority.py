@@ -68,6 +68,17 @@ class RBFPriority:
         s = _sigmoid(self.scale * (np.asarray(z) - self._mid))
         return np.clip((s - self._s_lo) / (self._s_hi - self._s_lo), 0.0, 1.0)
 
+    def constant(self, alpha) -> np.ndarray:
+        """Weights θ that make α_i(t) ≡ alpha_i for all t (the inverse of `squash` per task)."""
+        a = np.asarray(alpha, dtype=float).reshape(-1)
+        if a.size != self.n_tasks or not np.all((a >= 0) & (a <= 1)):
+            raise ValueError(f"expected {self.n_tasks} priorities in [0, 1], got {a.tolist()}")
+        s = self._s_lo + a * (self._s_hi - self._s_lo)
+        with np.errstate(divide="ignore"):
+            z = self._mid + np.log(s / (1.0 - s)) / self.scale
+        z = np.where(a == 0, self.lower, np.where(a == 1, self.upper, z))  # exact at the bounds
+        return np.repeat(z, self.n_rbf)  # normalized RBF sums of equal weights are that weight
+
     def values(self, params, times) -> np.ndarray:
         """α over time, shape (len(times), n_tasks)."""
         theta = np.asarray(params, dtype=float).reshape(self.n_tasks, self.n_rbf)

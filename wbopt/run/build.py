@@ -65,7 +65,7 @@ def build_experiment(cfg: DictConfig) -> Experiment:
 
 
 def start_point(cfg: DictConfig, problem: RolloutProblem, seed_rng: np.random.Generator) -> np.ndarray:
-    """x0 from optimizer.x0: lower | center | random | baseline | start | explicit list."""
+    """x0 from optimizer.x0: lower | center | random | idle | baseline | start | explicit list."""
     lo, hi = problem.bounds
     spec = cfg.optimizer.x0
     if spec == "start":
@@ -74,6 +74,10 @@ def start_point(cfg: DictConfig, problem: RolloutProblem, seed_rng: np.random.Ge
         return problem.start
     if spec == "lower":
         return lo.copy()
+    if spec == "idle":
+        if not hasattr(problem, "controller"):
+            raise ConfigError("optimizer.x0", spec, "only controller experiments have idle priorities")
+        return problem.parametrization.constant(problem.controller.idle_priorities)
     if spec == "center":
         return 0.5 * (lo + hi)
     if spec == "random":
@@ -83,7 +87,7 @@ def start_point(cfg: DictConfig, problem: RolloutProblem, seed_rng: np.random.Ge
     x0 = np.asarray(OmegaConf.to_container(spec) if OmegaConf.is_config(spec) else spec, dtype=float).reshape(-1)
     if x0.size != problem.dimension:
         raise ConfigError("optimizer.x0", spec if not OmegaConf.is_config(spec) else OmegaConf.to_container(spec),
-                          f"expected lower|center|random|baseline|start or {problem.dimension} values")
+                          f"expected lower|center|random|idle|baseline|start or {problem.dimension} values")
     return x0
 
 
