@@ -3,6 +3,7 @@
 import numpy as np
 import pytest
 
+from wbopt.errors import ConfigError
 from wbopt.optim import REGISTRY, CMAESDeathPenalty, OnePlusOneCCA, derive_seed
 
 N = 10
@@ -206,3 +207,29 @@ def test_a_taken_name_is_refused():
     with pytest.raises(ConfigError) as err:
         REGISTRY.method("handtuned")
     assert str(err.value).startswith("method='handtuned': expected one of ['cca', 'cmaes'")
+
+
+def test_cca_feasibility_cost_weight_leaves_the_infeasible_region_at_better_points():
+    """min ‖x − c‖² s.t. x_1 ≥ 1 from x0 = −3·1 (cost 340): with w = 0 the first feasible point is
+    wherever the violation reached 0; with w = 1 the way out also lowers the cost."""
+    c = np.full(N, 3.0)
+    c[0] = 1.0
+
+    def fun(X):
+        X = np.atleast_2d(X)
+        return np.sum((X - c) ** 2, axis=1), (1.0 - X[:, 0])[:, None]
+
+    def first_feasible_cost(w, seed):
+        opt = OnePlusOneCCA(N, np.full(N, -3.0), 0.1, (LO, HI), seed, 2000, feasibility_cost_weight=w)
+        while not opt.incumbent[2]:
+            X = opt.ask()
+            opt.tell(X, *fun(X))
+            assert opt.incumbent_violation == (0.0 if opt.incumbent[2] else max(0.0, 1.0 - opt.incumbent[0][0]))
+        return opt.incumbent[1]
+
+    plain = np.median([first_feasible_cost(0.0, s) for s in range(1, 9)])
+    weighted = np.median([first_feasible_cost(1.0, s) for s in range(1, 9)])
+    assert weighted < 0.75 * plain  # measured 169 vs 286
+    with pytest.raises(ConfigError) as err:
+        OnePlusOneCCA(N, np.zeros(N), 0.1, (LO, HI), 1, 10, feasibility_cost_weight=-1.0)
+    assert str(err.value) == "optimizer.make.feasibility_cost_weight=-1.0: must be finite and >= 0"

@@ -5,3 +5,4 @@ make:
   _target_: wbopt.optim.OnePlusOneCCA
   _partial_: true
   sigma0: 0.1    # exploration rate: fraction of the box width
+  feasibility_cost_weight: 0.0   # > 0: the feasible-start phase minimizes Σmax(0,g) + w·cost (wbopt's option)

@@ -8,7 +8,11 @@ active (negative) rank-one update; σ follows the success rule with P_target = 2
 Constraints: the parent only moves to feasible points. An infeasible candidate is a
 failure (death penalty); if the start point is infeasible, the search first minimizes
 the total violation Σ max(0, g_j) until it finds a feasible point (the thesis' bootstrap
-fitness φ_bs, §3.7.4.2), then optimizes the objective from there. Outside the box a
+fitness φ_bs, §3.7.4.2), then optimizes the objective from there. With
+`feasibility_cost_weight` w > 0 (wbopt's own option, not in the published algorithms) that
+phase minimizes Σ max(0, g_j) + w·cost instead, so that among the ways out of the
+infeasible region it prefers good ones: the first feasible point decides the basin the
+constrained search then stays in. Outside the box a
 candidate is resampled (at most `max_box_resamples` times, then clipped) without an
 evaluation.
 """
@@ -19,14 +23,20 @@ from collections import deque
 
 import numpy as np
 
+from wbopt.errors import ConfigError
 from wbopt.optim.base import Optimizer
 
 
 class OnePlusOneCMA(Optimizer):
     """Published defaults for dimension n (Arnold & Hansen 2010/2012)."""
 
-    def __init__(self, dimension, x0, sigma0, bounds, seed, budget, max_box_resamples: int = 100):
+    def __init__(self, dimension, x0, sigma0, bounds, seed, budget, max_box_resamples: int = 100,
+                 feasibility_cost_weight: float = 0.0):
         super().__init__(dimension, x0, sigma0, bounds, seed, budget)
+        if not (np.isfinite(feasibility_cost_weight) and feasibility_cost_weight >= 0):
+            raise ConfigError("optimizer.make.feasibility_cost_weight", feasibility_cost_weight,
+                              "must be finite and >= 0")
+        self.w_cost = float(feasibility_cost_weight)
         n = self.n
         self.d = 1.0 + n / 2.0
         self.c = 2.0 / (n + 2.0)
@@ -40,7 +50,8 @@ class OnePlusOneCMA(Optimizer):
         self.s = np.zeros(n)
         self.p_succ = self.p_target
         self.x = self.x0.copy()
-        self.f = np.inf  # parent's objective (cost, or total violation while bootstrapping)
+        self.f = np.inf  # parent's objective (cost, or total violation (+ w·cost) while bootstrapping)
+        self.violation = np.inf  # parent's total violation Σ max(0, g)
         self.parent_feasible = False
         # objective values of the last 5 parents, the current one last: when full, [0] is
         # the offspring's fifth-order ancestor
@@ -101,23 +112,35 @@ class OnePlusOneCMA(Optimizer):
         self._failure(np.inf)
         self._step_size()
 
+    def _bootstrap_value(self, violation: float, cost: float) -> float:
+        """What the feasible-start phase minimizes; a failed rollout's NaN cost only counts if w > 0."""
+        if self.w_cost == 0:
+            return violation
+        return violation + self.w_cost * cost if np.isfinite(cost) else np.inf
+
     def _tell(self, X, costs, G) -> None:
         y, cost, g = X[0], float(costs[0]), G[0]
         violated = g > 0
         feasible = not violated.any()
+        violation = float(np.sum(np.maximum(g, 0)))
         if self.evaluations == 1:  # the start point
             self.parent_feasible = feasible
-            self.f = cost if feasible else float(np.sum(np.maximum(g, 0)))
+            self.f = cost if feasible else self._bootstrap_value(violation, cost)
+            self.violation = violation
             self.ancestors.append(self.f)
-        elif not self.parent_feasible:  # feasible-start phase: minimize total violation
+        elif not self.parent_feasible:  # feasible-start phase: minimize total violation (+ w·cost)
             if feasible:
-                self.parent_feasible = True
+                self.parent_feasible, self.violation = True, 0.0
                 self.ancestors.clear()  # earlier parents' values were violations, not costs
                 self._success(y, cost)
                 self._step_size()
             else:
-                h = float(np.sum(np.maximum(g, 0)))
-                self._success(y, h) if h <= self.f else self._failure(h)
+                h = self._bootstrap_value(violation, cost)
+                if h <= self.f:
+                    self.violation = violation
+                    self._success(y, h)
+                else:
+                    self._failure(h)
                 self._step_size()
         elif not feasible:
             self._infeasible(g, violated)
@@ -128,8 +151,8 @@ class OnePlusOneCMA(Optimizer):
 
     @property
     def incumbent_violation(self) -> float:
-        """Σ max(0, g) of the parent: 0 once feasible, else its f (the total violation then)."""
-        return 0.0 if self.parent_feasible else self.f
+        """Σ max(0, g) of the parent: 0 once feasible."""
+        return 0.0 if self.parent_feasible else self.violation
 
     @property
     def incumbent(self) -> tuple[np.ndarray, float, bool]:
