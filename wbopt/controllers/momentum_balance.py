@@ -13,6 +13,11 @@ Per control step, for a floating-base robot (robots.floating_base) whose contact
    space (M̄_j the joints' inertia with the base free; robotology's momentumBasedController.m
    writes the same τ as τ_model + Σ f, with torque-level gains), saturated at the limits.
 If the QP has no solution with the momentum equality, the equality becomes a least-squares term.
+
+Contact switching (thesis §4.3: chair and feet → feet): `release(frame, fraction)` bounds the
+contact's normal force by fraction × m g and drops its minimum; the rollout ramps the fraction
+from 1 to 0 over a short time, and `remove(frame)` then takes the contact out of the QP and of
+the contact constraint, so that the thighs can leave the seat.
 """
 
 from __future__ import annotations
@@ -80,8 +85,33 @@ class MomentumBalance:
         self.reg, self.damping, self.solver = float(wrench_regularization), float(pinv_damping), solver
         self.frame_ids = [robot.model.getFrameId(c.frame) for c in self.contacts]
         self.mass = robot.mass
+        self._initial = list(self.contacts)
+        self.fraction = {c.frame: 1.0 for c in self.contacts}  # normal-force bound, fraction of m g
         self.last_wrenches = None  # (k, 6) of the latest step, for tests and logs
         self.momentum_tracked = True  # whether the latest ḣ* was met exactly (else in least squares)
+
+    def reset(self) -> None:
+        """Back to the configured contact set, none released (before each rollout)."""
+        self.contacts = list(self._initial)
+        self.frame_ids = [self.robot.model.getFrameId(c.frame) for c in self.contacts]
+        self.fraction = {c.frame: 1.0 for c in self.contacts}
+
+    @property
+    def active(self) -> list[str]:
+        return [c.frame for c in self.contacts]
+
+    def release(self, frame: str, fraction: float) -> None:
+        """Bound `frame`'s normal force by fraction × m g (fraction 1: no bound, the usual minimum)."""
+        if frame not in self.fraction:
+            raise ValueError(f"no active contact {frame!r} (active: {self.active})")
+        self.fraction[frame] = float(np.clip(fraction, 0.0, 1.0))
+
+    def remove(self, frame: str) -> None:
+        """Take `frame` out of the contact set (after its release)."""
+        i = self.active.index(frame)
+        del self.contacts[i], self.frame_ids[i], self.fraction[frame]
+        if not self.contacts:
+            raise ValueError("the last contact cannot be removed")
 
     def torque(self, q, v, com_ref, posture_ref) -> np.ndarray:
         """`com_ref` = (x_d, ẋ_d, ẍ_d) (m, m/s, m/s²); `posture_ref` = joint angles (rad)."""
@@ -111,7 +141,11 @@ class MomentumBalance:
             A[:3, 6 * i:6 * i + 3] = np.eye(3)
             A[3:, 6 * i:6 * i + 3] = pin.skew(oMf.translation - x)
             A[3:, 6 * i + 3:6 * i + 6] = np.eye(3)
-            Ci, di = contact_rows(oMf.rotation, c, self.mu, self.mu_t, self.f_min)
+            fraction = self.fraction[c.frame]
+            Ci, di = contact_rows(oMf.rotation, c, self.mu, self.mu_t, self.f_min if fraction == 1.0 else 0.0)
+            if fraction < 1.0:  # being released: f_z ≤ fraction · m g (contact frame's z)
+                Ci = np.vstack([Ci, -Ci[0]])
+                di = np.r_[di, fraction * self.mass * 9.81]
             block = np.zeros((len(Ci), 6 * k))
             block[:, 6 * i:6 * i + 6] = Ci
             C.append(block)

@@ -5,7 +5,8 @@ from wbopt.objectives.constraints import (Constraint, ConstraintSet, JointPositi
 from wbopt.objectives.fitness import MultiReachingFitness, ReachingFitness
 from wbopt.objectives.link_collision import LinkCollisionCheck, LinkCollisionResult
 from wbopt.objectives.problem import BestRecord, BlackBox, Evaluation, RolloutProblem
+from wbopt.objectives.standup_problem import StandUpProblem
 
 __all__ = ["BestRecord", "BlackBox", "Constraint", "ConstraintSet", "Evaluation", "JointPositionLimits",
-           "JointVelocityLimits", "LinkCollisionCheck", "LinkCollisionResult", "MultiReachingFitness", "ObstacleDistance", "ReachingFitness", "RolloutProblem",
+           "JointVelocityLimits", "LinkCollisionCheck", "LinkCollisionResult", "MultiReachingFitness", "ObstacleDistance", "ReachingFitness", "RolloutProblem", "StandUpProblem",
            "TorqueLimits"]

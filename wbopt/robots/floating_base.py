@@ -60,6 +60,29 @@ class FloatingBaseRobot:
         q[:7] = pin.SE3ToXYZQUAT(oMf.inverse() * pin.XYZQUATToSE3(q[:7]))
         return q
 
+    def add_frame(self, name: str, body: str, xyz=(0.0, 0.0, 0.0), rpy=(0.0, 0.0, 0.0)) -> None:
+        """A frame fixed to link `body` at `xyz` (m), `rpy` (rad) in that link's frame (a contact
+        patch the URDF lacks, e.g. under a thigh). The MuJoCo plant finds it through `body_of`."""
+        if self.model.existFrame(name):
+            raise ConfigError("robot.extra_frames.name", name, f"robot '{self.name}' already has this frame")
+        if not self.model.existFrame(body, pin.FrameType.BODY):
+            raise ConfigError("robot.extra_frames.body", body, f"robot '{self.name}' has no such link")
+        parent = self.model.frames[self.model.getFrameId(body, pin.FrameType.BODY)]
+        local = pin.SE3(pin.rpy.rpyToMatrix(*np.asarray(rpy, float)), np.asarray(xyz, float))
+        self.model.addFrame(pin.Frame(name, parent.parentJoint, self.model.getFrameId(body, pin.FrameType.BODY),
+                                      parent.placement * local, pin.FrameType.OP_FRAME))
+        self.data = self.model.createData()
+
+    def body_of(self, frame: str) -> tuple[str, pin.SE3]:
+        """The link `frame` is fixed to, and the frame's placement in that link's frame."""
+        f = self.model.frames[self.model.getFrameId(frame)]
+        if f.type == pin.FrameType.BODY:
+            return f.name, pin.SE3.Identity()
+        body = self.model.frames[f.parentFrame]
+        while body.type != pin.FrameType.BODY:
+            body = self.model.frames[body.parentFrame]
+        return body.name, body.placement.inverse() * f.placement
+
     def frame_placement(self, q, frame: str) -> pin.SE3:
         pin.framesForwardKinematics(self.model, self.data, q)
         return self.data.oMf[self.model.getFrameId(frame)].copy()
@@ -74,8 +97,10 @@ class FloatingBaseRobot:
 
 
 def load_floating_urdf_robot(name: str, urdf: str, distribution: str = "example-robot-data", *,
-                             keep_joints: list[str], inertia_radius: float = 0.03) -> FloatingBaseRobot:
-    """A free-flyer robot from an installed URDF; joints not in `keep_joints` are locked at 0.
+                             keep_joints: list[str], inertia_radius: float = 0.03,
+                             extra_frames=()) -> FloatingBaseRobot:
+    """A free-flyer robot from an installed URDF; joints not in `keep_joints` are locked at 0;
+    `extra_frames`: {name, body, xyz, rpy} frames added to links (see FloatingBaseRobot.add_frame).
 
     The prepared URDF text (meshes stripped, point masses given a sphere's inertia of
     `inertia_radius`) is kept as `urdf_xml`, for the MuJoCo plant to load the same bodies.
@@ -89,4 +114,7 @@ def load_floating_urdf_robot(name: str, urdf: str, distribution: str = "example-
     prepared = simulation_urdf(xml, [j for j in movable if j not in keep], inertia_radius)
     prepared = re.sub(r'type\s*=\s*"continuous"', 'type="revolute"', prepared)
     model = pin.buildModelFromXML(prepared, pin.JointModelFreeFlyer())
-    return FloatingBaseRobot(name, model, prepared)
+    robot = FloatingBaseRobot(name, model, prepared)
+    for frame in extra_frames:
+        robot.add_frame(**frame)
+    return robot

@@ -40,6 +40,9 @@ def build_experiment(cfg: DictConfig) -> Experiment:
 
         return Experiment(None, {}, AnalyticBlackBox(_make(cfg.problem, "problem")))
     robot = _make(cfg.robot, "robot")
+    if cfg.get("standup") is not None:  # a floating-base stand-up (MuJoCo), its own black box
+        controller = _make(cfg.controller, "controller", robot=robot)
+        return Experiment(robot, {}, _make(cfg.standup, "standup", robot=robot, controller=controller))
     scene = {name: _make(node, f"scene.{name}", name=name) for name, node in cfg.scene.items()}
     tasks = [_make(node, f"tasks.{name}", robot=robot, name=name) for name, node in cfg.tasks.items()]
     controller = _make(cfg.controller, "controller", robot=robot, tasks=tasks)
@@ -75,7 +78,7 @@ def start_point(cfg: DictConfig, problem: RolloutProblem, seed_rng: np.random.Ge
     if spec == "lower":
         return lo.copy()
     if spec == "idle":
-        if not hasattr(problem, "controller"):
+        if not hasattr(problem, "parametrization"):
             raise ConfigError("optimizer.x0", spec, "only controller experiments have idle priorities")
         return problem.parametrization.constant(problem.controller.idle_priorities)
     if spec == "center":

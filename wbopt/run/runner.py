@@ -168,9 +168,12 @@ def _write_results(cfg, out_dir: Path, problem, opt, rows: list) -> None:
         base = problem.evaluate(x_base)
         baseline = base.fitness
         write_json(out_dir / "baseline.json", {"parameters": x_base.tolist(), **_evaluation_dict(base, names)})
-    from wbopt.run.plots import convergence_plot, rollout_plot  # matplotlib only when writing results
+    from wbopt.run.plots import convergence_plot, rollout_plot, standup_plot  # matplotlib only when writing results
 
     convergence_plot(df, out_dir / "convergence.png", baseline=baseline)
     if "best_trajectory" in record.tables:
         rollout_plot(record.tables["best_trajectory"][0], out_dir / "best_rollout.png",
                      title=f"{cfg.experiment_name}, {cfg.optimizer.name}, seed {cfg.seed}: best φ = {best['fitness']:.4f}")
+    if "standup_trajectory" in record.tables:
+        standup_plot(record.tables["standup_trajectory"][0], record.tables["limits"][0], best,
+                     out_dir / "standup.png", title=f"{cfg.experiment_name}, {cfg.optimizer.name}, seed {cfg.seed}")

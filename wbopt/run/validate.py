@@ -9,7 +9,7 @@ from omegaconf import DictConfig, OmegaConf
 
 from wbopt.errors import ConfigError
 
-TOP_LEVEL = {"experiment_name", "seed", "budget", "baseline", "problem", "sim", "robot", "scene", "tasks", "controller",
+TOP_LEVEL = {"experiment_name", "seed", "budget", "baseline", "problem", "standup", "sim", "robot", "scene", "tasks", "controller",
              "parametrization", "fitness", "constraints", "optimizer", "hydra"}
 SIM_KEYS = {"dt", "physics_dt", "duration", "integrator", "max_velocity", "q0_deg"}
 OPTIMIZER_KEYS = {"name", "x0", "make", "restarts", "restart_schedule", "restart_start"}
@@ -55,6 +55,8 @@ def validate_config(cfg: DictConfig) -> None:
             raise ConfigError(f"sim.{key}", value, "must be a positive number")
     if cfg.get("problem") is not None:
         _check_target(cfg.problem, "problem")
+    elif cfg.get("standup") is not None:
+        _check_target(cfg.standup, "standup")
     elif OmegaConf.is_missing(cfg.sim, "q0_deg") or cfg.sim.q0_deg is None:
         raise ConfigError("sim.q0_deg", cfg.sim.get("q0_deg", "???"), "the experiment must set a start configuration")
     _check_keys(cfg.optimizer, "optimizer", OPTIMIZER_KEYS)

@@ -20,23 +20,32 @@ from wbopt.errors import ConfigError
 class MujocoPlant:
     """mj_step at `timestep` (s); torques (N m) held between control steps (zero-order hold)."""
 
-    def __init__(self, robot, timestep: float = 0.001, floor: bool = False, contact_boxes=()):
+    def __init__(self, robot, timestep: float = 0.001, floor: bool = False, contact_boxes=(), static_boxes=()):
         """`contact_boxes`: {frame, half_size: [x, y, z] (m)} boxes fixed to frames (e.g. the soles,
-        box bottom on the frame's xy plane); `floor`: a ground plane at z = 0. The URDF's meshes are
-        gone, so these boxes are the only collision geometry."""
+        box bottom on the frame's xy plane); `static_boxes`: {name, center, half_size} (m) boxes fixed
+        in the world (a seat); `floor`: a ground plane at z = 0. The URDF's meshes are gone, so these
+        boxes are the only collision geometry."""
         spec = mujoco.MjSpec.from_string(robot.urdf_xml)
         spec.compiler.fusestatic = False  # keep the root (and its 4.7 kg on the iCub) a body
         spec.option.timestep = float(timestep)
         spec.worldbody.bodies[0].add_freejoint()
         if floor:
             spec.worldbody.add_geom(name="floor", type=mujoco.mjtGeom.mjGEOM_PLANE, size=[10, 10, 0.1])
+        for box in static_boxes:
+            spec.worldbody.add_geom(name=box["name"], type=mujoco.mjtGeom.mjGEOM_BOX,
+                                    size=[float(h) for h in box["half_size"]], pos=[float(c) for c in box["center"]])
         for box in contact_boxes:
-            body = spec.body(box["frame"])
+            if not robot.model.existFrame(box["frame"]):
+                raise ConfigError("sim.contact_boxes.frame", box["frame"], f"robot '{robot.name}' has no such frame")
+            link, placement = robot.body_of(box["frame"])
+            body = spec.body(link)
             if body is None:
                 raise ConfigError("sim.contact_boxes.frame", box["frame"], "no such body in the MuJoCo model")
             half = [float(h) for h in box["half_size"]]
+            centre = placement * pin.SE3(np.eye(3), np.array([0.0, 0.0, half[2]]))  # bottom face on the frame
+            quat = pin.Quaternion(centre.rotation)
             body.add_geom(name=f"{box['frame']}_box", type=mujoco.mjtGeom.mjGEOM_BOX, size=half,
-                          pos=[0.0, 0.0, half[2]], mass=0.0)
+                          pos=centre.translation.tolist(), quat=[quat.w, quat.x, quat.y, quat.z], mass=0.0)
         for name, effort in zip(robot.joint_names, robot.effort):
             spec.add_actuator(name=name, target=name, trntype=mujoco.mjtTrn.mjTRN_JOINT,
                               ctrllimited=True, ctrlrange=[-effort, effort])
@@ -86,12 +95,12 @@ class MujocoPlant:
         R = pin.Quaternion(q[6], q[3], q[4], q[5]).toRotationMatrix()
         return np.r_[R.T @ f[:3], f[3:6], f[self._vadr]]
 
-    def contact_wrenches(self, geom: str) -> np.ndarray:
+    def contact_wrenches(self, geom: str, about_origin: bool = False) -> np.ndarray:
         """Sum of the contact forces on `geom` (N, world axes), and their moment (N m) about the
-        geom's body origin: the wrench the environment applies to that body."""
+        geom's body origin (or the world origin): the wrench the environment applies to that body."""
         m, d = self.model, self.data
         gid = m.geom(geom).id
-        origin = d.xpos[m.geom_bodyid[gid]]
+        origin = np.zeros(3) if about_origin else d.xpos[m.geom_bodyid[gid]]
         total = np.zeros(6)
         local = np.zeros(6)
         for i in range(d.ncon):

@@ -1,0 +1,114 @@
+"""The iCub seated on a chair and the hand-tuned stand-up (thesis §4.3) under momentum balance, in MuJoCo."""
+
+import numpy as np
+import pinocchio as pin
+import pytest
+
+from tests.conftest import compose_config
+from wbopt.errors import ConfigError
+from wbopt.objectives.link_collision import _collision_geometry
+from wbopt.robots.assets import find_installed_urdf
+from wbopt.run.build import prepare
+from wbopt.sim.standup import minimum_jerk
+
+BASELINE = [0.0867, 0.03, 0.17, 2.5, 4.0]  # robotology's demo
+
+
+@pytest.fixture(scope="module")
+def problem():
+    exp, _ = prepare(compose_config(["experiment=icub_standup_handtuned"]))
+    return exp.problem
+
+
+@pytest.fixture(scope="module")
+def handtuned(problem):
+    traj, plan = problem.simulate(BASELINE)
+    return traj, plan, problem.assess(traj, plan), problem.record(BASELINE)
+
+
+def test_the_thigh_patches_are_level_and_on_the_thigh_meshes_underside(problem):
+    """At the seated start the patches' z axes point up and they lie on the lowest collision-mesh
+    vertices of the thighs within ±2.5 cm of them in x (the seat bar's depth)."""
+    robot, q = problem.robot, problem.q0
+    geom = _collision_geometry(robot.model, find_installed_urdf("example-robot-data", "icub_description/robots/icub.urdf"), 0.03)
+    data = pin.GeometryData(geom)
+    pin.updateGeometryPlacements(robot.model, robot.data, geom, data, q)
+    for side in "lr":
+        patch = robot.frame_placement(q, f"{side}_thigh")
+        np.testing.assert_allclose(patch.rotation, np.eye(3), atol=1e-3)
+        i = [k for k, g in enumerate(geom.geometryObjects) if g.name == f"{side}_upper_leg_0"][0]
+        P = data.oMg[i]
+        W = np.asarray(geom.geometryObjects[i].geometry.vertices()) @ P.rotation.T + P.translation
+        near = np.abs(W[:, 0] - patch.translation[0]) < 0.025
+        assert patch.translation[2] == pytest.approx(W[near, 2].min(), abs=1e-3)
+        assert patch.translation[2] == pytest.approx(0.1935, abs=1e-3)
+    seat_top = problem.plant.model.geom("seat")
+    assert seat_top.pos[2] + seat_top.size[2] == pytest.approx(0.1935, abs=5e-4)
+
+
+def test_the_seated_robot_stays_seated(problem):
+    """Held at its seated CoM for 3 s: the CoM moves < 1 mm, thighs and feet keep their contacts
+    and together carry the weight."""
+    problem.controller.reset()
+    c0 = problem.com0
+    rollout = problem.rollout
+    steps, rollout.steps = rollout.steps, 300
+    try:
+        traj = rollout.run(problem.q0, lambda t: (c0, np.zeros(3), np.zeros(3)), problem.q_seated)
+    finally:
+        rollout.steps = steps
+    assert traj.status == "ok" and len(traj.t) == 300
+    assert np.abs(traj.com - c0).max() < 1e-3  # measured 0.16 mm
+    assert np.all(traj.foot_normal[-1] > 20.0) and np.all(traj.seat_normal[-1] > 50.0)  # 40 N, 99 N
+    total = traj.foot_normal[-1].sum() + traj.seat_normal[-1].sum()
+    assert total == pytest.approx(problem.robot.mass * 9.81, rel=0.02)
+
+
+def test_the_handtuned_stand_up_stands_without_falling(problem, handtuned):
+    """Switch near 4.5 s, standing by 11 s (thesis: t_switch 4.53 s, 11 s); the thighs carry
+    nothing after the switch; the ZMP stays in the support polygon."""
+    traj, plan, ev, record = handtuned
+    assert traj.status == "ok" and [s for _, s in plan.log] == ["seated", "lean", "feet", "rise"]
+    assert 4.3 < plan.t_switch < 5.3  # measured 4.79 s
+    standing = record.fields["t_standing_s"]
+    assert standing is not None and standing < 11.0  # measured 10.1 s
+    assert np.linalg.norm(traj.com[-1] - plan.com_stand) < 0.01
+    assert traj.com[-1, 2] > 0.48  # the standing CoM height (q_st: 0.480 m)
+    after = traj.t >= plan.t_switch + problem.rollout.dt * 25
+    assert np.all(traj.seat_normal[after] < 1.0)
+    assert traj.foot_normal[-1].sum() == pytest.approx(problem.robot.mass * 9.81, rel=0.02)
+    names = problem.constraint_names
+    assert len(names) == 94 and names[-2:] == ["zmp_outside_support", "rollout_fell"]
+    g = dict(zip(names, ev.g))
+    assert g["rollout_fell"] == 0.0 and g["zmp_outside_support"] < -0.02  # measured 3.1 cm inside
+    # what the hand-tuned motion violates: the shoulder yaws overshoot 100° by ~1.2° as the arms
+    # swing to q_si, and the torso pitch passes -22° while rising
+    violated = sorted(n for n, v in g.items() if v > 0)
+    assert violated == ["l_shoulder_yaw_qmax", "r_shoulder_yaw_qmax", "torso_pitch_qmin"]
+    assert not ev.feasible and -0.6 < ev.fitness < -0.3
+
+
+def test_a_fall_is_recorded_with_its_reason(problem):
+    """Releasing the thighs while the CoM is still behind the heels (no lean, switch at 60 N):
+    the robot tips back, a sole lifts: infeasible, φ = l̂ = -1."""
+    problem.machine = {"switch_force": 60.0}
+    try:
+        ev = problem.evaluate([0.0, 0.03, 0.17, 2.5, 4.0])
+    finally:
+        problem.machine = {}
+    assert ev.status == "fell" and "lost contact" in ev.reason
+    assert ev.fitness == -1.0 and not ev.feasible and ev.g[-1] == 1.0
+
+
+def test_minimum_jerk_is_rest_to_rest():
+    p, v, a = minimum_jerk([0.0], [2.0], 4.0, 2.0)
+    assert p[0] == pytest.approx(1.0) and v[0] == pytest.approx(2.0 * 1.875 / 4.0) and a[0] == pytest.approx(0.0)
+    for t in (0.0, 4.0, 5.0):
+        _, v, a = minimum_jerk([0.0], [2.0], 4.0, t)
+        assert v[0] == 0.0 and a[0] == 0.0
+
+
+def test_bad_standup_settings_are_config_errors():
+    with pytest.raises(ConfigError) as err:
+        prepare(compose_config(["experiment=icub_standup_handtuned", "+standup.seated_deg.nope=3"]))
+    assert str(err.value) == "standup.seated_deg.nope=3: robot 'icub_floating' has no such joint"

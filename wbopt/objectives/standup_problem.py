@@ -1,0 +1,162 @@
+"""The stand-up from a chair as a black box (thesis §4.3): the hand-tuned state machine's CoM
+motion as parameters, a MuJoCo rollout under the momentum-based balance controller, the
+fitness φ_co of Eq. 4.3 and the constraints of §4.3 (joint limits, torque limits, ZMP inside
+the feet's support polygon after t_switch: 46 + 46 + 1 = 93) plus `rollout_fell`.
+
+Parameters x = [CoM forward shift while leaning (m), CoM rise in x and z (m), lean and rise
+durations (s)]; the baseline is robotology's demo [0.0867, 0.03, 0.17, 2.5, 4.0]. (Learning
+the CoM trajectory itself, with RBF networks, is the next step: thesis §4.3, Eq. 3.34-3.38.)
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import pandas as pd
+
+from wbopt.errors import ConfigError
+from wbopt.objectives.problem import BestRecord, Evaluation, limits_table
+from wbopt.sim.balance_rollout import BalanceRollout
+from wbopt.sim.mujoco_plant import MujocoPlant
+from wbopt.sim.standup import StandUpStateMachine
+
+PARAMETERS = ("com_forward_m", "com_rise_x_m", "com_rise_z_m", "t_lean_s", "t_rise_s")
+
+
+def _joints(robot, degrees: dict, key: str) -> np.ndarray:
+    for name in degrees:
+        if name not in robot.joint_names:
+            raise ConfigError(f"{key}.{name}", degrees[name], f"robot '{robot.name}' has no such joint")
+    return np.radians([float(degrees.get(n, 0.0)) for n in robot.joint_names])
+
+
+class StandUpProblem:
+    """x ↦ stand-up rollout ↦ (φ_co, g); a fall is infeasible and scores `fall_fitness`."""
+
+    def __init__(self, robot, controller, seated_deg: dict, intermediate_deg: dict, standing_deg: dict,
+                 seat: dict, feet=("l_sole", "r_sole"), seat_contacts=("l_thigh", "r_thigh"),
+                 lower=(0.0, -0.05, 0.05, 1.0, 1.5), upper=(0.15, 0.08, 0.25, 5.0, 8.0),
+                 machine: dict | None = None, dt: float = 0.01, physics_dt: float = 0.001,
+                 duration: float = 12.0, weights=(1.3, 1.0, 3.0), eps_max: float = 200.0,
+                 u_max: float = 2.0e5, b_max: float = 0.05, fall_fitness: float = -1.0, zmp_margin: float = 0.0):
+        self.robot, self.controller = robot, controller
+        self.q_seated = _joints(robot, seated_deg, "standup.seated_deg")
+        self.q_mid = _joints(robot, intermediate_deg, "standup.intermediate_deg")
+        self.q_stand = _joints(robot, standing_deg, "standup.standing_deg")
+        by_frame = {c.frame: c for c in controller.contacts}
+        for frame in (*feet, *seat_contacts):
+            if frame not in by_frame:
+                raise ConfigError("standup.feet", frame, f"not a contact of the controller ({sorted(by_frame)})")
+        self.feet, self.seat_contacts = list(feet), list(seat_contacts)
+        boxes = [{"frame": c.frame, "half_size": [c.half_x, c.half_y, 0.005]} for c in controller.contacts]
+        self.plant = MujocoPlant(robot, timestep=physics_dt, floor=True, contact_boxes=boxes,
+                                 static_boxes=[{"name": "seat", **seat}])
+        self.rollout = BalanceRollout(robot, self.plant, controller, [f"{f}_box" for f in feet], dt=dt,
+                                      duration=duration, seat_geoms=[f"{f}_box" for f in seat_contacts])
+        self.q0 = robot.placed_on(robot.neutral(self.q_seated), feet[0])
+        self.com0 = robot.com(self.q0)
+        self.lower, self.upper = np.asarray(lower, float), np.asarray(upper, float)
+        if self.lower.shape != (5,) or self.upper.shape != (5,) or not np.all(self.upper > self.lower):
+            raise ConfigError("standup.upper", list(upper), f"needs 5 values above lower {list(lower)}")
+        self.machine = dict(machine or {})
+        self.w = np.asarray(weights, float)
+        self.eps_max, self.u_max, self.b_max, self.fall_fitness = eps_max, u_max, b_max, fall_fitness
+        self.zmp_margin = float(zmp_margin)
+        rects = [(robot.frame_placement(self.q0, f).translation, by_frame[f]) for f in feet]
+        # conservative support polygon: the box around both soles' rectangles (feet level and parallel)
+        self.polygon = (min(p[0] - c.half_x for p, c in rects), max(p[0] + c.half_x for p, c in rects),
+                        min(p[1] - c.half_y for p, c in rects), max(p[1] + c.half_y for p, c in rects))
+        j = robot.joint_names
+        self.constraint_names = ([f"{n}_qmin" for n in j] + [f"{n}_qmax" for n in j] + [f"{n}_tau_min" for n in j]
+                                 + [f"{n}_tau_max" for n in j] + ["zmp_outside_support", "rollout_fell"])
+
+    dimension = len(PARAMETERS)
+    start = None
+
+    @property
+    def bounds(self):
+        return self.lower.copy(), self.upper.copy()
+
+    def parameter_names(self) -> list[str]:
+        return list(PARAMETERS)
+
+    def simulate(self, x):
+        forward, rise_x, rise_z, t_lean, t_rise = (float(v) for v in x)
+        self.controller.reset()
+        plan = StandUpStateMachine(self.com0, self.q_seated, self.q_mid, self.q_stand, self.seat_contacts,
+                                   self.robot.mass * 9.81, com_forward=forward, com_rise=(rise_x, 0.0, rise_z),
+                                   t_lean=t_lean, t_rise=t_rise, **self.machine)
+        traj = self.rollout.run_plan(self.q0, plan)
+        return traj, plan
+
+    def _terms(self, traj, plan) -> np.ndarray:
+        """Eq. 4.3's three sums, each over its normalizer, capped at 1: CoM error to the final
+        target (m·steps), effort Σ‖τ‖² (N²m²), backward CoM motion Σ max(0, −Δx) + max(0, −Δz) (m)."""
+        err = np.linalg.norm(traj.com - plan.com_stand, axis=1).sum()
+        effort = float(np.sum(traj.tau ** 2))
+        d = np.diff(traj.com[:, [0, 2]], axis=0)
+        back = float(np.sum(np.maximum(0.0, -d)))
+        return np.minimum(1.0, [err / self.eps_max, effort / self.u_max, back / self.b_max])
+
+    def assess(self, traj, plan) -> Evaluation:
+        r, qs = self.robot, traj.q[:, 7:]
+        if len(traj.t):
+            g = np.concatenate([r.lower - qs.min(0), qs.max(0) - r.upper,
+                                -r.effort - traj.tau.min(0), traj.tau.max(0) - r.effort])
+        else:
+            g = np.zeros(4 * len(r.joint_names))
+        zmp = self.zmp_violation(traj, plan)
+        fell = 0.0 if traj.status == "ok" else 1.0
+        g = np.r_[g, zmp, fell]
+        phi = self.fall_fitness if fell else float(-(self.w @ self._terms(traj, plan)) / self.w.sum())
+        return Evaluation(phi, -phi, g, bool(np.all(g <= 0)), traj.status, traj.reason, self.final_error(traj, plan))
+
+    def zmp_violation(self, traj, plan) -> float:
+        """Largest distance (m) of the ZMP outside the support polygon after t_switch (< 0: the
+        smallest margin inside); 0 when the robot never left the chair."""
+        if plan.t_switch is None:
+            return 0.0
+        z = traj.zmp[traj.t >= plan.t_switch]
+        x0, x1, y0, y1 = self.polygon
+        outside = np.max(np.stack([x0 - z[:, 0], z[:, 0] - x1, y0 - z[:, 1], z[:, 1] - y1]), axis=0)
+        return float(np.nanmax(outside)) + self.zmp_margin if len(z) else 0.0
+
+    @staticmethod
+    def final_error(traj, plan) -> float:
+        return float(np.linalg.norm(traj.com[-1] - plan.com_stand)) if len(traj.t) else float("nan")
+
+    def evaluate(self, x) -> Evaluation:
+        return self.assess(*self.simulate(x))
+
+    def record(self, x) -> BestRecord:
+        traj, plan = self.simulate(x)
+        ev = self.assess(traj, plan)
+        terms = self._terms(traj, plan) if len(traj.t) else np.full(3, np.nan)
+        fields = {"t_switch_s": plan.t_switch, "states": [[t, s] for t, s in plan.log],
+                  "t_standing_s": self.standing_time(traj, plan), "duration_s": float(traj.t[-1]) if len(traj.t) else 0.0,
+                  "fitness_terms": dict(zip(("com_error", "effort", "backward"), map(float, terms))),
+                  "support_polygon_m": list(self.polygon), "final_errors_m": [ev.final_error],
+                  "fitness_floor": self.fall_fitness}
+        return BestRecord(ev, fields, {"standup_trajectory": (self.trajectory_table(traj), ("parquet", "csv")),
+                                       "limits": (limits_table(self.robot), ("csv",))})
+
+    @staticmethod
+    def standing_time(traj, plan, tolerance: float = 0.01):
+        """First time (s) from which the CoM stays within `tolerance` m of the standing target."""
+        if plan.log[-1][1] != "rise":
+            return None
+        far = np.linalg.norm(traj.com - plan.com_stand, axis=1) > tolerance
+        if far[-1]:
+            return None
+        last_far = np.flatnonzero(far)
+        return float(traj.t[last_far[-1] + 1]) if len(last_far) else 0.0
+
+    def trajectory_table(self, tr) -> pd.DataFrame:
+        cols = {"t": tr.t}
+        cols.update({f"com_{a}_m": tr.com[:, i] for i, a in enumerate("xyz")})
+        cols.update({f"com_ref_{a}_m": tr.com_ref[:, i] for i, a in enumerate("xyz")})
+        cols.update({f"zmp_{a}_m": tr.zmp[:, i] for i, a in enumerate("xy")})
+        cols.update({f"normal_{f}_n": tr.foot_normal[:, i] for i, f in enumerate(self.feet)})
+        cols.update({f"normal_{f}_n": tr.seat_normal[:, i] for i, f in enumerate(self.seat_contacts)})
+        cols.update({f"q_{j}_deg": np.degrees(tr.q[:, 7 + i]) for i, j in enumerate(self.robot.joint_names)})
+        cols.update({f"tau_{j}": tr.tau[:, i] for i, j in enumerate(self.robot.joint_names)})
+        return pd.DataFrame(cols)
