@@ -57,6 +57,9 @@ def contact_rows(R: np.ndarray, c: FlatContact, mu: float, mu_torsion: float, f_
     return rows @ local, d
 
 
+_I3 = np.eye(3)
+
+
 class MomentumBalance:
     """τ (the robot's actuated joints, N m) from a CoM reference and a joint posture reference."""
 
@@ -124,8 +127,10 @@ class MomentumBalance:
         x, xd = data.com[0].copy(), data.vcom[0].copy()
         L = data.hg.angular.copy()
         x_d, xd_d, xdd_d = (np.asarray(r, float) for r in com_ref)
-        hdot = np.r_[self.mass * (xdd_d - self.kp * (x - x_d) - self.kd * (xd - xd_d)), -self.k_ang * L]
-        b = hdot + np.r_[0.0, 0.0, self.mass * 9.81, 0.0, 0.0, 0.0]  # ḣ* − m g
+        b = np.empty(6)  # ḣ* − m g
+        b[:3] = self.mass * (xdd_d - self.kp * (x - x_d) - self.kd * (xd - xd_d))
+        b[2] += self.mass * 9.81
+        b[3:] = -self.k_ang * L
 
         pin.forwardKinematics(model, data, q, v, np.zeros(nv))
         pin.updateFramePlacements(model, data)
@@ -138,14 +143,13 @@ class MomentumBalance:
             acc = pin.getFrameClassicalAcceleration(model, data, fid, pin.LOCAL_WORLD_ALIGNED)
             drift[6 * i:6 * i + 6] = acc.vector
             oMf = data.oMf[fid]
-            A[:3, 6 * i:6 * i + 3] = np.eye(3)
+            A[:3, 6 * i:6 * i + 3] = A[3:, 6 * i + 3:6 * i + 6] = _I3
             A[3:, 6 * i:6 * i + 3] = pin.skew(oMf.translation - x)
-            A[3:, 6 * i + 3:6 * i + 6] = np.eye(3)
             fraction = self.fraction[c.frame]
             Ci, di = contact_rows(oMf.rotation, c, self.mu, self.mu_t, self.f_min if fraction == 1.0 else 0.0)
             if fraction < 1.0:  # being released: f_z ≤ fraction · m g (contact frame's z)
                 Ci = np.vstack([Ci, -Ci[0]])
-                di = np.r_[di, fraction * self.mass * 9.81]
+                di = np.append(di, fraction * self.mass * 9.81)
             block = np.zeros((len(Ci), 6 * k))
             block[:, 6 * i:6 * i + 6] = Ci
             C.append(block)

@@ -83,9 +83,8 @@ class BalanceRollout:
         for i in range(T):
             t = i * self.dt
             q, v = plant.state()
-            wrenches = [plant.contact_wrenches(g, about_origin=True) for g in self.foot_geoms]
-            normals[i] = [w[2] for w in wrenches]
-            seats[i] = [plant.contact_wrenches(g)[2] for g in self.seat_geoms]
+            wrenches = plant.contact_wrench_list(self.foot_geoms + self.seat_geoms, about_origin=True)
+            normals[i], seats[i] = wrenches[:k, 2], wrenches[k:, 2]
             try:
                 com_ref, posture = plan(t, normals[i], seats[i], self.controller)
                 tau = self.controller.torque(q, v, com_ref, posture)
@@ -93,7 +92,7 @@ class BalanceRollout:
                 status, reason = "failed", f"{type(exc).__name__}: {exc} at t={t:.2f} s"
                 break
             ts[i], coms[i], taus[i], refs[i], qs[i] = t, robot.com(q), tau, com_ref[0], q
-            zmps[i] = zmp_of(wrenches)
+            zmps[i] = zmp_of(wrenches[:k])
             m = i + 1
             plant.data.xfrc_applied[root, :3] = push.force if push is not None and push.start <= t < push.end else 0.0
             plant.step(tau, self.substeps)

@@ -73,9 +73,9 @@ class MujocoPlant:
         """Pinocchio's (q, v) of MuJoCo's current state."""
         d = self.data
         quat_wxyz = d.qpos[3:7] / np.linalg.norm(d.qpos[3:7])
-        q = np.r_[d.qpos[:3], quat_wxyz[1:], quat_wxyz[0], d.qpos[self._qadr]]
+        q = np.concatenate([d.qpos[:3], quat_wxyz[1:], quat_wxyz[:1], d.qpos[self._qadr]])
         R = pin.Quaternion(*quat_wxyz).toRotationMatrix()
-        v = np.r_[R.T @ d.qvel[:3], d.qvel[3:6], d.qvel[self._vadr]]
+        v = np.concatenate([R.T @ d.qvel[:3], d.qvel[3:6], d.qvel[self._vadr]])
         return q, v
 
     def step(self, tau, substeps: int = 1) -> None:
@@ -98,20 +98,25 @@ class MujocoPlant:
     def contact_wrenches(self, geom: str, about_origin: bool = False) -> np.ndarray:
         """Sum of the contact forces on `geom` (N, world axes), and their moment (N m) about the
         geom's body origin (or the world origin): the wrench the environment applies to that body."""
+        return self.contact_wrench_list([geom], about_origin)[0]
+
+    def contact_wrench_list(self, geoms, about_origin: bool = False) -> np.ndarray:
+        """`contact_wrenches` of several geoms, (len(geoms), 6), in one pass over the contacts."""
         m, d = self.model, self.data
-        gid = m.geom(geom).id
-        origin = np.zeros(3) if about_origin else d.xpos[m.geom_bodyid[gid]]
-        total = np.zeros(6)
+        ids = [m.geom(g).id for g in geoms]
+        out = np.zeros((len(ids), 6))
         local = np.zeros(6)
         for i in range(d.ncon):
             c = d.contact[i]
-            if gid not in (c.geom1, c.geom2):
-                continue
-            mujoco.mj_contactForce(m, d, i, local)
-            frame = c.frame.reshape(3, 3)  # rows: normal (geom1 → geom2), two tangents
-            force = frame.T @ local[:3]
-            if c.geom1 == gid:  # the force acts on geom2 as given; on geom1 it is opposite
-                force = -force
-            total[:3] += force
-            total[3:] += np.cross(c.pos - origin, force)
-        return total
+            for k, gid in enumerate(ids):
+                if gid != c.geom1 and gid != c.geom2:
+                    continue
+                mujoco.mj_contactForce(m, d, i, local)
+                force = c.frame.reshape(3, 3).T @ local[:3]  # frame rows: normal (geom1 → geom2), tangents
+                if c.geom1 == gid:  # the force acts on geom2 as given; on geom1 it is opposite
+                    force = -force
+                r = c.pos - (0.0 if about_origin else d.xpos[m.geom_bodyid[gid]])
+                out[k, :3] += force
+                out[k, 3:] += (r[1] * force[2] - r[2] * force[1], r[2] * force[0] - r[0] * force[2],
+                               r[0] * force[1] - r[1] * force[0])  # r × f (np.cross costs 15 µs)
+        return out
