@@ -33,3 +33,13 @@ def test_bench_balance_counts_the_mujoco_steps_in_its_floor_and_times_every_solv
     assert ten[0]["floor_per_step_us"] > 1.5 * one[0]["floor_per_step_us"]  # ten mj_step calls, not one (measured 2.6×)
     assert [line["solver"] for line in ten[1:]] == ["daqp", "proxqp", "quadprog", "osqp"]
     assert all(line["qps"] == 20 and line["wrench_qp_us"] > 0 for line in ten[1:])
+
+
+def test_bench_standup_times_a_whole_rollout_beside_ten_mujoco_steps_per_control_step():
+    one = bench("bench_standup.py", "--repeats", "2", "--duration", "1.0", "sim.physics_dt=0.01")
+    ten = bench("bench_standup.py", "--repeats", "2", "--duration", "1.0")
+    assert (one[0]["steps"], one[0]["substeps"], ten[0]["substeps"]) == (100, 1, 10)
+    assert ten[0]["status"] == "ok" and ten[0]["t_switch_s"] is None  # still seated at 1 s
+    assert ten[0]["floor_per_step_us"] > 1.5 * one[0]["floor_per_step_us"]  # measured 4×
+    assert [line["solver"] for line in ten[1:]] == ["daqp", "proxqp", "quadprog", "osqp"]
+    assert all(line["qps"] == 100 and line["wrench_qp_us"] > 0 for line in ten[1:])
