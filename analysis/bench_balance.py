@@ -47,6 +47,19 @@ def floor_step(robot, plant, q, v, fids, substeps: int) -> None:
     plant.step(np.zeros(robot.nv - 6), substeps)
 
 
+def print_solver_times(qps, reg: float) -> None:
+    """One JSON line per solver: the median time of the recorded wrench QPs."""
+    for solver in ("daqp", "proxqp", "quadprog", "osqp"):
+        times = []
+        for tau_model, Sigma, A, b, C, d in qps:
+            P = Sigma.T @ Sigma + reg * np.eye(Sigma.shape[1])
+            t0 = time.perf_counter()
+            qpsolvers.solve_qp(P, Sigma.T @ tau_model, C, d, A, b, solver=solver)
+            times.append(time.perf_counter() - t0)
+        print(json.dumps({"solver": solver, "wrench_qp_us": round(statistics.median(times) * 1e6, 1),
+                          "qps": len(times)}))
+
+
 def main(argv=None) -> None:
     ap = argparse.ArgumentParser()
     ap.add_argument("--steps", type=int, default=300)
@@ -89,16 +102,7 @@ def main(argv=None) -> None:
     print(json.dumps({"robot": "icub_floating", "steps": args.steps, "substeps": args.substeps,
                       "per_step_us": round(us, 1), "floor_per_step_us": round(fl, 1), "ratio": round(us / fl, 2),
                       "machine": machine}))
-    for solver in ("daqp", "proxqp", "quadprog", "osqp"):
-        times = []
-        for tau_model, Sigma, A, b, C, d in qps:
-            P = Sigma.T @ Sigma + ctrl.reg * np.eye(Sigma.shape[1])
-            t0 = time.perf_counter()
-            qpsolvers.solve_qp(P, Sigma.T @ tau_model, C, d, A, b, solver=solver)
-            times.append(time.perf_counter() - t0)
-        print(json.dumps({"solver": solver, "wrench_qp_us": round(statistics.median(times) * 1e6, 1),
-                          "qps": len(times)}))
-
+    print_solver_times(qps, ctrl.reg)
 
 if __name__ == "__main__":
     main()

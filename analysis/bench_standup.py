@@ -22,10 +22,9 @@ import time
 from pathlib import Path
 
 import numpy as np
-import qpsolvers
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
-from bench_balance import floor_step  # noqa: E402
+from bench_balance import floor_step, print_solver_times  # noqa: E402
 
 
 def main(argv=None) -> None:
@@ -73,16 +72,7 @@ def main(argv=None) -> None:
     print(json.dumps({"experiment": "icub_standup_handtuned", "steps": steps, "substeps": substeps, "status": status,
                       "t_switch_s": plan.t_switch, "per_step_us": round(us, 1), "floor_per_step_us": round(fl, 1),
                       "ratio": round(us / fl, 2), "machine": machine}))
-    for solver in ("daqp", "proxqp", "quadprog", "osqp"):
-        times = []
-        for tau_model, Sigma, A, b, C, d in qps:
-            P = Sigma.T @ Sigma + ctrl.reg * np.eye(Sigma.shape[1])
-            t0 = time.perf_counter()
-            qpsolvers.solve_qp(P, Sigma.T @ tau_model, C, d, A, b, solver=solver)
-            times.append(time.perf_counter() - t0)
-        print(json.dumps({"solver": solver, "wrench_qp_us": round(statistics.median(times) * 1e6, 1),
-                          "qps": len(times)}))
-
+    print_solver_times(qps, ctrl.reg)
 
 if __name__ == "__main__":
     main()
