@@ -57,7 +57,8 @@ def main(argv=None) -> None:
     status = ""
     for _ in range(args.repeats):  # interleaved, so both see the same machine load
         t0 = time.perf_counter()
-        traj, plan = problem.simulate(x)
+        traj = problem.simulate(x)
+        plan = traj.plan
         steps = len(traj.t)
         per_step.append((time.perf_counter() - t0) / steps)
         status = traj.status

@@ -22,8 +22,8 @@ def problem():
 
 @pytest.fixture(scope="module")
 def handtuned(problem):
-    traj, plan = problem.simulate(BASELINE)
-    return traj, plan, problem.assess(traj, plan), problem.record(BASELINE)
+    traj = problem.simulate(BASELINE)
+    return traj, traj.plan, problem.assess(traj), problem.record(BASELINE)
 
 
 def test_the_thigh_patches_are_level_and_on_the_thigh_meshes_underside(problem):
@@ -112,3 +112,21 @@ def test_bad_standup_settings_are_config_errors():
     with pytest.raises(ConfigError) as err:
         prepare(compose_config(["experiment=icub_standup_handtuned", "+standup.seated_deg.nope=3"]))
     assert str(err.value) == "standup.seated_deg.nope=3: robot 'icub_floating' has no such joint"
+
+
+def test_verify_re_simulates_the_stand_up_and_names_what_it_violates(tmp_path):
+    import json
+    import subprocess
+    import sys
+
+    run = tmp_path / "run"
+    out = subprocess.run([sys.executable, "-m", "wbopt.run.app", "experiment=icub_standup_handtuned", "sim.duration=1.0",
+                          f"hydra.run.dir={run}"], capture_output=True, text=True, timeout=300)
+    assert out.returncode == 0, out.stderr[-2000:]
+    best = json.loads((run / "best.json").read_text())
+    assert best["states"] == [[0.0, "seated"]] and best["t_switch_s"] is None and (run / "standup.png").exists()
+    res = subprocess.run([sys.executable, "-m", "wbopt.run.verify", str(tmp_path)], capture_output=True, text=True,
+                         timeout=300)
+    assert res.returncode == 0, res.stdout + res.stderr
+    assert "| icub_standup_handtuned | momentum | handtuned | 1 | 94 | 0 |" in res.stdout
+    assert "0 disagree with their best.json" in res.stdout

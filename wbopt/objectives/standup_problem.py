@@ -85,54 +85,55 @@ class StandUpProblem:
         plan = StandUpStateMachine(self.com0, self.q_seated, self.q_mid, self.q_stand, self.seat_contacts,
                                    self.robot.mass * 9.81, com_forward=forward, com_rise=(rise_x, 0.0, rise_z),
                                    t_lean=t_lean, t_rise=t_rise, **self.machine)
-        traj = self.rollout.run_plan(self.q0, plan)
-        return traj, plan
+        return self.rollout.run_plan(self.q0, plan)  # the plan travels with it (traj.plan)
 
-    def _terms(self, traj, plan) -> np.ndarray:
+    def _terms(self, traj) -> np.ndarray:
         """Eq. 4.3's three sums, each over its normalizer, capped at 1: CoM error to the final
         target (m·steps), effort Σ‖τ‖² (N²m²), backward CoM motion Σ max(0, −Δx) + max(0, −Δz) (m)."""
-        err = np.linalg.norm(traj.com - plan.com_stand, axis=1).sum()
+        err = np.linalg.norm(traj.com - traj.plan.com_stand, axis=1).sum()
         effort = float(np.sum(traj.tau ** 2))
         d = np.diff(traj.com[:, [0, 2]], axis=0)
         back = float(np.sum(np.maximum(0.0, -d)))
         return np.minimum(1.0, [err / self.eps_max, effort / self.u_max, back / self.b_max])
 
-    def assess(self, traj, plan) -> Evaluation:
+    def assess(self, traj) -> Evaluation:
         r, qs = self.robot, traj.q[:, 7:]
         if len(traj.t):
             g = np.concatenate([r.lower - qs.min(0), qs.max(0) - r.upper,
                                 -r.effort - traj.tau.min(0), traj.tau.max(0) - r.effort])
         else:
             g = np.zeros(4 * len(r.joint_names))
-        zmp = self.zmp_violation(traj, plan)
+        zmp = self.zmp_violation(traj)
         fell = 0.0 if traj.status == "ok" else 1.0
         g = np.r_[g, zmp, fell]
-        phi = self.fall_fitness if fell else float(-(self.w @ self._terms(traj, plan)) / self.w.sum())
-        return Evaluation(phi, -phi, g, bool(np.all(g <= 0)), traj.status, traj.reason, self.final_error(traj, plan))
+        phi = self.fall_fitness if fell else float(-(self.w @ self._terms(traj)) / self.w.sum())
+        return Evaluation(phi, -phi, g, bool(np.all(g <= 0)), traj.status, traj.reason, self.final_error(traj))
 
-    def zmp_violation(self, traj, plan) -> float:
+    def zmp_violation(self, traj) -> float:
         """Largest distance (m) of the ZMP outside the support polygon after t_switch (< 0: the
         smallest margin inside); 0 when the robot never left the chair."""
-        if plan.t_switch is None:
+        if traj.plan.t_switch is None:
             return 0.0
-        z = traj.zmp[traj.t >= plan.t_switch]
+        z = traj.zmp[traj.t >= traj.plan.t_switch]
         x0, x1, y0, y1 = self.polygon
         outside = np.max(np.stack([x0 - z[:, 0], z[:, 0] - x1, y0 - z[:, 1], z[:, 1] - y1]), axis=0)
         return float(np.nanmax(outside)) + self.zmp_margin if len(z) else 0.0
 
     @staticmethod
-    def final_error(traj, plan) -> float:
-        return float(np.linalg.norm(traj.com[-1] - plan.com_stand)) if len(traj.t) else float("nan")
+    def final_error(traj) -> float:
+        """Distance (m) of the final CoM to the standing target."""
+        return float(np.linalg.norm(traj.com[-1] - traj.plan.com_stand)) if len(traj.t) else float("nan")
 
     def evaluate(self, x) -> Evaluation:
-        return self.assess(*self.simulate(x))
+        return self.assess(self.simulate(x))
 
     def record(self, x) -> BestRecord:
-        traj, plan = self.simulate(x)
-        ev = self.assess(traj, plan)
-        terms = self._terms(traj, plan) if len(traj.t) else np.full(3, np.nan)
+        traj = self.simulate(x)
+        plan = traj.plan
+        ev = self.assess(traj)
+        terms = self._terms(traj) if len(traj.t) else np.full(3, np.nan)
         fields = {"t_switch_s": plan.t_switch, "states": [[t, s] for t, s in plan.log],
-                  "t_standing_s": self.standing_time(traj, plan), "duration_s": float(traj.t[-1]) if len(traj.t) else 0.0,
+                  "t_standing_s": self.standing_time(traj), "duration_s": float(traj.t[-1]) if len(traj.t) else 0.0,
                   "fitness_terms": dict(zip(("com_error", "effort", "backward"), map(float, terms))),
                   "support_polygon_m": list(self.polygon), "final_errors_m": [ev.final_error],
                   "fitness_floor": self.fall_fitness}
@@ -140,8 +141,9 @@ class StandUpProblem:
                                        "limits": (limits_table(self.robot), ("csv",))})
 
     @staticmethod
-    def standing_time(traj, plan, tolerance: float = 0.01):
+    def standing_time(traj, tolerance: float = 0.01):
         """First time (s) from which the CoM stays within `tolerance` m of the standing target."""
+        plan = traj.plan
         if plan.log[-1][1] != "rise":
             return None
         far = np.linalg.norm(traj.com - plan.com_stand, axis=1) > tolerance

@@ -38,6 +38,7 @@ class BalanceTrajectory:
     com_ref: np.ndarray | None = None      # m, (T, 3)
     q: np.ndarray | None = None            # (T, nq) pinocchio configurations
     events: list = field(default_factory=list)  # (t, what) from the reference plan
+    plan: object = None                         # the reference plan that drove the rollout
 
 
 def zmp_of(wrenches) -> np.ndarray:
@@ -109,7 +110,7 @@ class BalanceRollout:
                 break
         plant.data.xfrc_applied[:] = 0.0
         return BalanceTrajectory(ts[:m], coms[:m], taus[:m], normals[:m], status, reason, zmps[:m], seats[:m],
-                                 refs[:m], qs[:m], list(getattr(plan, "log", [])))
+                                 refs[:m], qs[:m], list(getattr(plan, "log", [])), plan)
 
     def _floor_touched_by(self) -> str:
         """Name of a geom other than the feet in contact with the floor, or ''."""
