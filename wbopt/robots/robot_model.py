@@ -25,6 +25,7 @@ class RobotModel:
         self.velocity = np.asarray(velocity, dtype=float)  # rad/s
         self.zeros_nv = np.zeros(model.nv)  # shared zero vector (e.g. q̈ = 0); never written to
         self.points = PointKinematics(model)  # compiled p, J, J̇q̇ of the points tasks register
+        self.urdf_xml: str | None = None  # the URDF text the model was built from (load_urdf_robot)
 
     @property
     def nv(self) -> int:
@@ -70,14 +71,20 @@ def load_urdf_robot(
     Limits come from the URDF; `position_limits_deg` ([[lo, hi], ...], degrees),
     `effort_limits` (N m) and `velocity_limits_deg` (deg/s) override them.
     """
-    return robot_with_limits(name, build_urdf_model(urdf, distribution),
-                             position_limits_deg, effort_limits, velocity_limits_deg)
+    xml = _continuous_to_revolute(find_installed_urdf(distribution, urdf).read_text())
+    robot = robot_with_limits(name, _model_from_xml(xml, urdf), position_limits_deg, effort_limits,
+                              velocity_limits_deg)
+    robot.urdf_xml = xml  # for controllers that build their own model of it (controller=placo)
+    return robot
 
 
 def build_urdf_model(urdf: str, distribution: str) -> pin.Model:
     """The pinocchio model of an installed URDF, continuous joints made revolute; fixed base only."""
-    path = find_installed_urdf(distribution, urdf)
-    model = pin.buildModelFromXML(_continuous_to_revolute(path.read_text()))
+    return _model_from_xml(_continuous_to_revolute(find_installed_urdf(distribution, urdf).read_text()), urdf)
+
+
+def _model_from_xml(xml: str, urdf: str) -> pin.Model:
+    model = pin.buildModelFromXML(xml)
     if model.nq != model.nv:
         raise ConfigError("robot.urdf", urdf, "only fixed-base robots with revolute/prismatic joints")
     return model

@@ -38,7 +38,8 @@ def _evaluation_dict(ev, names) -> dict:
 def controller_name(cfg: DictConfig) -> str:
     """The controller's config name (uf, ghc, ...), from its `_target_` class when not given."""
     target = cfg.get("controller", {}).get("_target_", "") if cfg.get("problem") is None else ""
-    return {"RegularizedUF": "uf", "GHC": "ghc", "MomentumBalance": "momentum"}.get(target.rsplit(".", 1)[-1], target.rsplit(".", 1)[-1].lower())
+    return {"RegularizedUF": "uf", "GHC": "ghc", "MomentumBalance": "momentum",
+            "PlacoDynamics": "placo"}.get(target.rsplit(".", 1)[-1], target.rsplit(".", 1)[-1].lower())
 
 
 def run_job(cfg: DictConfig, out_dir: Path, controller: str | None = None) -> str:

@@ -1,0 +1,58 @@
+"""controller=placo: placo's DynamicsSolver against a direct solution of its QP, idle at α = 0."""
+
+import numpy as np
+import pytest
+
+from tests.conftest import compose_config
+from wbopt.errors import ConfigError
+from wbopt.run.build import prepare
+from wbopt.tasks.base import update_kinematics
+
+
+def problem_of(*overrides):
+    exp, _ = prepare(compose_config(list(overrides)))
+    return exp.problem
+
+
+@pytest.mark.parametrize("experiment", ["jaco_wall", "lwr_table"])
+def test_torques_solve_the_weighted_least_squares_of_the_tasks(experiment):
+    """min_q̈ Σ α_i ‖A_i q̈ − b_i‖² + w_r ‖q̈ + k_v q̇‖², τ = M q̈ + h (wbopt's own A_i, b_i: placo's
+    PD references are the same), solved by numpy at random states and priorities."""
+    p = problem_of(f"experiment={experiment}", "controller=placo")
+    ctrl, robot = p.controller, p.rollout.robot
+    rng = np.random.default_rng(3)
+    for _ in range(5):
+        q = rng.uniform(robot.lower, robot.upper) * 0.5
+        v = rng.normal(0.0, 0.3, robot.nv)
+        alpha = rng.uniform(0.0, 1.0, len(ctrl.priority_names))
+        tau = ctrl.torque(q, v, 0.0, alpha)
+        update_kinematics(robot, q, v)
+        A, b, rows = ctrl.stack.fill(q, v, 0.0)
+        w = np.concatenate([np.full(rows[i + 1] - rows[i], a) for i, a in enumerate(alpha)])
+        k = ctrl.rest.kd
+        lhs = np.vstack([np.sqrt(w)[:, None] * A, np.sqrt(ctrl.rest_weight) * np.eye(robot.nv)])
+        rhs = np.concatenate([np.sqrt(w) * b, -np.sqrt(ctrl.rest_weight) * k * v])
+        qdd = np.linalg.lstsq(lhs, rhs, rcond=None)[0]
+        expected = robot.data.M @ qdd + robot.data.nle
+        if np.all(np.abs(expected) < robot.effort):  # torque limits inactive
+            np.testing.assert_allclose(tau, expected, atol=1e-6 * max(1.0, np.abs(expected).max()))
+
+
+@pytest.mark.parametrize("experiment", ["jaco_wall", "lwr_table"])
+def test_all_priorities_zero_hold_the_arm(experiment):
+    """α = 0 (optimizer.x0=idle): the damping task alone, gravity compensated; nothing moves."""
+    p = problem_of(f"experiment={experiment}", "controller=placo", "sim.duration=2.0")
+    traj = p.simulate(p.bounds[0])
+    assert traj.status == "ok"
+    assert np.abs(traj.q - traj.q[0]).max() < 1e-6
+
+
+def test_a_robot_without_its_urdf_text_is_a_config_error():
+    from wbopt.controllers import PlacoDynamics
+
+    p = problem_of("experiment=jaco_wall", "controller=placo")
+    robot = p.rollout.robot
+    robot.urdf_xml = None  # as the reduced models (iCub upper body, Panda) have
+    with pytest.raises(ConfigError) as err:
+        PlacoDynamics(robot, p.controller.tasks)
+    assert str(err.value) == "controller='placo': needs a robot loaded from a URDF file (robot 'jaco')"
