@@ -34,9 +34,15 @@ CONTROLLERS = sorted(p.stem for p in (CONF / "controller").glob("*.yaml"))
 @pytest.mark.parametrize("controller", CONTROLLERS)
 def test_every_controller_composes_with_the_lwr_table(controller):
     cfg = compose_config(["experiment=lwr_table", f"controller={controller}"])
+    if controller == "momentum":  # a balance controller: the stand-up's, not a task-priority one
+        with pytest.raises(ConfigError) as err:
+            prepare(cfg)
+        assert str(err.value).startswith("controller='wbopt.controllers.MomentumBalance': does not mix tasks")
+        return
     exp, opt = prepare(cfg)
     names = exp.problem.controller.priority_names
-    assert names == {"uf": ["ee", "posture"], "ghc": ["ee_under_posture", "posture_under_ee"]}[controller]
+    assert names == {"uf": ["ee", "posture"], "placo": ["ee", "posture"],
+                     "ghc": ["ee_under_posture", "posture_under_ee"]}[controller]
     assert exp.problem.dimension == 10 and len(exp.problem.constraint_names) == 10  # 9 check points + rollout_diverged
 
 
@@ -55,7 +61,7 @@ def wbopt(*args, cwd):
     ("budget=0", "budget=0: must be a positive integer (rollouts)"),
     ("optimizer.make.sigma0=-0.1", "optimizer.make.sigma0=-0.1: must be > 0 (fraction of the box width)"),
     ("constraints.wall.obstacle=table", "constraints.wall.obstacle='table': no such object in scene"),
-    ("experiment=nope", "experiment=nope: no such config (available: g06, g07, g09, g10, hb, icub_one_hand, icub_two_hands, jaco_wall"),
+    ("experiment=nope", "experiment=nope: no such config (available: g06, g07, g09, g10, hb, icub_one_hand, icub_standup_handtuned, icub_two_hands, jaco_wall"),
     ("optimizer=nope", "optimizer=nope: no such config (available: cca, cmaes, "),
     ("sim.q0_deg=[0,0,0,0,0,0]", "sim.q0_deg=[0, 0, 0, 0, 0, 0]: j2s6s200_joint_2 at 0° is outside its limits [47, 313]°"),
     ("seed=-3", "seed=-3: must be a non-negative integer"),

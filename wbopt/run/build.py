@@ -34,6 +34,18 @@ def _make(node: DictConfig, key: str, **kwargs):
         raise ConfigError(key, OmegaConf.to_container(node).get("_target_"), " ".join(str(exc).split())) from None
 
 
+def _check_priority_controller(node: DictConfig) -> None:
+    """Task-priority experiments need a `Controller` (tasks mixed by α); a balance controller is not one."""
+    from hydra.utils import get_object
+
+    from wbopt.controllers import Controller
+
+    target = get_object(node._target_)
+    if not (isinstance(target, type) and issubclass(target, Controller)):
+        raise ConfigError("controller", node._target_, "does not mix tasks by priorities: it drives the "
+                          "stand-up experiments (experiment=icub_standup_handtuned)")
+
+
 def build_experiment(cfg: DictConfig) -> Experiment:
     if cfg.get("problem") is not None:  # an analytic test problem instead of a robot
         from wbopt.run.analytic import AnalyticBlackBox
@@ -44,6 +56,7 @@ def build_experiment(cfg: DictConfig) -> Experiment:
         controller = _make(cfg.controller, "controller", robot=robot)
         return Experiment(robot, {}, _make(cfg.standup, "standup", robot=robot, controller=controller))
     scene = {name: _make(node, f"scene.{name}", name=name) for name, node in cfg.scene.items()}
+    _check_priority_controller(cfg.controller)
     tasks = [_make(node, f"tasks.{name}", robot=robot, name=name) for name, node in cfg.tasks.items()]
     controller = _make(cfg.controller, "controller", robot=robot, tasks=tasks)
     sim = cfg.sim
