@@ -56,3 +56,32 @@ def test_a_robot_without_its_urdf_text_is_a_config_error():
     with pytest.raises(ConfigError) as err:
         PlacoDynamics(robot, p.controller.tasks)
     assert str(err.value) == "controller='placo': needs a robot loaded from a URDF file (robot 'jaco')"
+
+
+def test_placo_balance_cross_checks_the_momentum_controller_standing_and_pushed():
+    """Both controllers keep the standing iCub's CoM within 1 mm for 3 s and share its weight
+    evenly between the soles. Under a 30 N forward push for 0.2 s the momentum controller
+    recovers (CoM 3.2 cm forward and back); placo's QP, with no minimum normal force and no
+    angular-momentum task, unloads the right sole and falls (measured: lost contact at 0.89 s)."""
+    from tests.test_momentum_balance import CFG, FEET, balance, standing
+    from wbopt.controllers import MomentumBalance, PlacoBalance
+    from wbopt.robots import load_floating_urdf_robot
+    from wbopt.sim.balance_rollout import Push
+
+    robot = load_floating_urdf_robot(**{k: v for k, v in CFG.items() if k not in ("_target_", "extra_frames")})
+    q, qj = standing(robot)
+    c0 = robot.com(q)
+
+    def hold(t):
+        return c0, np.zeros(3), np.zeros(3)
+
+    outcome = {}
+    for name, ctrl in (("momentum", MomentumBalance(robot, FEET)), ("placo", PlacoBalance(robot, FEET))):
+        rollout = balance(robot)
+        rollout.controller = ctrl
+        still = rollout.run(q, hold, qj)
+        assert still.status == "ok" and np.abs(still.com - c0).max() < 1e-3, name  # placo: 0.44 mm
+        assert still.foot_normal[-1] == pytest.approx([robot.mass * 9.81 / 2] * 2, rel=0.02), name
+        outcome[name] = rollout.run(q, hold, qj, Push((30.0, 0.0, 0.0), 0.5, 0.7))
+    assert outcome["momentum"].status == "ok"
+    assert outcome["placo"].status == "fell" and "lost contact" in outcome["placo"].reason

@@ -8,7 +8,8 @@ stacks the tasks, then calls its `_torque`; it names the priority signals it con
 from wbopt.controllers.base import Controller
 from wbopt.controllers.ghc import GHC, QPFailure
 from wbopt.controllers.momentum_balance import FlatContact, MomentumBalance
+from wbopt.controllers.placo_balance import PlacoBalance
 from wbopt.controllers.placo_dynamics import PlacoDynamics
 from wbopt.controllers.regularized_uf import RegularizedUF, uf_task_torque
 
-__all__ = ["Controller", "FlatContact", "GHC", "MomentumBalance", "PlacoDynamics", "QPFailure", "RegularizedUF", "uf_task_torque"]
+__all__ = ["Controller", "FlatContact", "GHC", "MomentumBalance", "PlacoBalance", "PlacoDynamics", "QPFailure", "RegularizedUF", "uf_task_torque"]
