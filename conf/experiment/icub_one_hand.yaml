@@ -4,8 +4,10 @@
 # experiments from random initial parameters). Most random profiles take the hand behind the wall
 # but graze it; cca's feasibility phase then picks the basin: its first feasible point either
 # reaches round the corner or stops in front of the edge (README: measured over 10 seeds). From
-# the posture task alone (feasible) cca always stayed in front of the edge, 10 cm from the goal;
-# 5 restarts of 150 rollouts did not reach more often than one start of 300.
+# the posture task alone (feasible) cca always stayed in front of the edge, 10 cm from the goal.
+# Three independent starts of 300 rollouts each (900 in all), the best kept, reach more often
+# and score better than one of 300 (10 seeds: 50 % vs 40 % within 3 cm, median φ −0.168 vs
+# −0.245); three of 100 reach less (20 %): the feasibility phase alone takes 7-105 rollouts.
 defaults:
   - override /robot: icub_upper
   - override /scene: icub_wall
@@ -13,7 +15,7 @@ defaults:
   - override /fitness: icub_one_hand
   - override /constraints: icub_one_hand
 experiment_name: icub_one_hand
-budget: 300
+budget: 900
 baseline: null
 sim:
   dt: 0.01          # s (the thesis' framework integrated at 10 ms too)
@@ -21,6 +23,7 @@ sim:
   q0_deg: [0, 0, 0,  -20, 30, 0, 45, 0, 0, 0,  0, 30, 0, 45, 0, 0, 0]
 optimizer:
   x0: random
+  restarts: 3             # each from a uniform random point of the box (restart_start: random)
 # Each task's torque gives the smallest joint acceleration that meets it (UF metric N = M⁻²,
 # resolved-acceleration control): a hand task on the wrist centre then leaves the light
 # wrists alone. Under the framework's N (our inverse_inertia) the same task whips them past
