@@ -21,6 +21,7 @@ def test_torques_solve_the_weighted_least_squares_of_the_tasks(experiment):
     p = problem_of(f"experiment={experiment}", "controller=placo")
     ctrl, robot = p.controller, p.rollout.robot
     rng = np.random.default_rng(3)
+    compared = 0
     for _ in range(5):
         q = rng.uniform(robot.lower, robot.upper) * 0.5
         v = rng.normal(0.0, 0.3, robot.nv)
@@ -35,7 +36,9 @@ def test_torques_solve_the_weighted_least_squares_of_the_tasks(experiment):
         qdd = np.linalg.lstsq(lhs, rhs, rcond=None)[0]
         expected = robot.data.M @ qdd + robot.data.nle
         if np.all(np.abs(expected) < robot.effort):  # torque limits inactive
-            np.testing.assert_allclose(tau, expected, atol=1e-6 * max(1.0, np.abs(expected).max()))
+            np.testing.assert_allclose(tau, expected, atol=1e-6 * max(1.0, np.abs(expected).max()))  # 1.4e-7 seen
+            compared += 1
+    assert compared == 5  # none of these states saturates
 
 
 @pytest.mark.parametrize("experiment", ["jaco_wall", "lwr_table"])

@@ -78,25 +78,44 @@ def test_the_handtuned_stand_up_stands_without_falling(problem, handtuned):
     assert np.all(traj.seat_normal[after] < 1.0)
     assert traj.foot_normal[-1].sum() == pytest.approx(problem.robot.mass * 9.81, rel=0.02)
     names = problem.constraint_names
-    assert len(names) == 94 and names[-2:] == ["zmp_outside_support", "rollout_fell"]
+    assert len(names) == 95 and names[-3:] == ["zmp_outside_support", "not_standing", "rollout_fell"]
     g = dict(zip(names, ev.g))
-    assert g["rollout_fell"] == 0.0 and g["zmp_outside_support"] < -0.02  # measured 3.1 cm inside
+    assert g["rollout_fell"] == 0.0 and g["zmp_outside_support"] < -0.02  # measured 2.1 cm inside (1 cm margin)
+    assert -0.02 < g["not_standing"] < 0.0  # ends 1.07 cm from q_st's CoM (tolerance 2 cm)
+    seat = traj.seat_normal[(traj.t >= plan.t_switch) & (traj.t < plan.t_switch + 0.2 - 1e-9)]
+    assert np.all(np.diff(seat, axis=0) < 1.0) and seat[0].min() > 60.0 and seat[-1].max() < 10.0  # a 0.2 s ramp
     # what the hand-tuned motion violates: the shoulder yaws overshoot 100° by ~1.2° as the arms
     # swing to q_si, and the torso pitch passes -22° while rising
     violated = sorted(n for n, v in g.items() if v > 0)
     assert violated == ["l_shoulder_yaw_qmax", "r_shoulder_yaw_qmax", "torso_pitch_qmin"]
-    assert not ev.feasible and -0.6 < ev.fitness < -0.3
+    assert not ev.feasible and ev.fitness == pytest.approx(-0.2896, abs=5e-4)
+
+
+def test_staying_seated_is_never_a_solution(problem):
+    """No lean, a small rise: the feet never carry 150 N, the thighs are never released; the
+    rollout is fine but violates not_standing (a fixed CoM target, not the machine's end point)."""
+    ev = problem.evaluate([0.0, -0.05, 0.05, 1.0, 1.5])
+    g = dict(zip(problem.constraint_names, ev.g))
+    assert ev.status == "ok" and g["not_standing"] == 1.0 and not ev.feasible
+
+
+def test_the_same_parameters_give_the_same_rollout_whatever_ran_before(problem):
+    x = [0.1, 0.0, 0.2, 2.0, 3.0]
+    first = problem.evaluate(x)
+    problem.evaluate([0.05, 0.05, 0.1, 3.0, 5.0])
+    again = problem.evaluate(x)
+    assert again.fitness == first.fitness and np.array_equal(again.g, first.g)
 
 
 def test_a_fall_is_recorded_with_its_reason(problem):
     """Releasing the thighs while the CoM is still behind the heels (no lean, switch at 60 N):
-    the robot tips back, a sole lifts: infeasible, φ = l̂ = -1."""
+    the robot tips back onto the seat: infeasible, φ = l̂ = -1 (measured: the root 10 cm down at 3.79 s)."""
     problem.machine = {"switch_force": 60.0}
     try:
         ev = problem.evaluate([0.0, 0.03, 0.17, 2.5, 4.0])
     finally:
         problem.machine = {}
-    assert ev.status == "fell" and "lost contact" in ev.reason
+    assert ev.status == "fell" and ("below its start" in ev.reason or "lost contact" in ev.reason)
     assert ev.fitness == -1.0 and not ev.feasible and ev.g[-1] == 1.0
 
 
@@ -120,13 +139,14 @@ def test_verify_re_simulates_the_stand_up_and_names_what_it_violates(tmp_path):
     import sys
 
     run = tmp_path / "run"
-    out = subprocess.run([sys.executable, "-m", "wbopt.run.app", "experiment=icub_standup_handtuned", "sim.duration=1.0",
+    out = subprocess.run([sys.executable, "-m", "wbopt.run.app", "experiment=icub_standup_handtuned", "sim.duration=6.0",
                           f"hydra.run.dir={run}"], capture_output=True, text=True, timeout=300)
     assert out.returncode == 0, out.stderr[-2000:]
     best = json.loads((run / "best.json").read_text())
-    assert best["states"] == [[0.0, "seated"]] and best["t_switch_s"] is None and (run / "standup.png").exists()
+    assert [s for _, s in best["states"]] == ["seated", "lean", "feet", "rise"] and best["t_switch_s"] == pytest.approx(4.79)
+    assert (run / "standup.png").exists()
     res = subprocess.run([sys.executable, "-m", "wbopt.run.verify", str(tmp_path)], capture_output=True, text=True,
                          timeout=300)
     assert res.returncode == 0, res.stdout + res.stderr
-    assert "| icub_standup_handtuned | momentum | handtuned | 1 | 94 | 0 |" in res.stdout
+    assert "| icub_standup_handtuned | momentum | handtuned | 1 | 95 | 1 |" in res.stdout  # not_standing at 6 s
     assert "0 disagree with their best.json" in res.stdout

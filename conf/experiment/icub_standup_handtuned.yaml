@@ -4,6 +4,7 @@
 # feet, rise; wbopt/sim/standup.py), simulated by MuJoCo (1 ms physics, 10 ms control).
 # One evaluation of the demo's constants (optimizer=handtuned); the tables hold the constraint
 # values (constraints.csv) and the trajectory, standup.png the CoM, ZMP, forces and torques.
+# The CoM error and `not_standing` are measured against q_st's CoM on the feet (0.036, 0.480) m.
 defaults:
   - override /robot: icub_floating
   - override /controller: momentum
@@ -47,7 +48,7 @@ standup:
   # φ_co (Eq. 4.3): weights 1.3 (CoM error), 1 (effort), 3 (backward motion); the thesis does not
   # give its normalizers: these put the hand-tuned terms near the middle of [0, 1] (README).
   weights: [1.3, 1.0, 3.0]
-  eps_max: 320.0      # m·steps (a mean CoM error of 0.27 m over 12 s; hand-tuned: 158)
+  eps_max: 320.0      # m·steps (a mean CoM error of 0.27 m over 12 s; hand-tuned: 144)
   u_max: 6.6e5        # N²m² (hand-tuned: 3.3e5)
   b_max: 0.05         # m of backward CoM motion (hand-tuned: 7.5 mm)
   fall_fitness: -1.0  # l̂: a fall scores the floor of φ and is infeasible

@@ -12,9 +12,9 @@ keep_joints: [l_hip_pitch, l_hip_roll, l_hip_yaw, l_knee, l_ankle_pitch, l_ankle
               r_shoulder_pitch, r_shoulder_roll, r_shoulder_yaw, r_elbow]
 inertia_radius: 0.03   # m
 # Contact patches under the thighs (the URDF has none; robotology's stand-up model adds them
-# too): at the seated posture of tests/test_standup.py they are level with the left sole's axes
-# and lie on the thigh collision mesh's underside, 10 cm behind the sole frame (x = -0.10 m,
-# where the seat bar of conf/scene/icub_chair.yaml is), z = 0.1935 m above the floor.
+# too): at the seated posture of experiment/icub_standup_handtuned.yaml they are level with the
+# left sole's axes and lie on the thigh collision mesh's underside, 10 cm behind the sole frame
+# (x = -0.10 m, where that experiment's seat bar is), z = 0.1935 m above the floor (tested).
 extra_frames:
   - {name: l_thigh, body: l_upper_leg, xyz: [-0.0503, -0.0583, -0.0008], rpy: [-1.5708, 0.0, -1.6034]}
   - {name: r_thigh, body: r_upper_leg, xyz: [-0.0503, -0.0583, 0.0008], rpy: [-1.5708, 0.0, -1.6034]}

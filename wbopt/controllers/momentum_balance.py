@@ -112,9 +112,9 @@ class MomentumBalance:
     def remove(self, frame: str) -> None:
         """Take `frame` out of the contact set (after its release)."""
         i = self.active.index(frame)
-        del self.contacts[i], self.frame_ids[i], self.fraction[frame]
-        if not self.contacts:
+        if len(self.contacts) == 1:
             raise ValueError("the last contact cannot be removed")
+        del self.contacts[i], self.frame_ids[i], self.fraction[frame]
 
     def torque(self, q, v, com_ref, posture_ref) -> np.ndarray:
         """`com_ref` = (x_d, ẋ_d, ẍ_d) (m, m/s, m/s²); `posture_ref` = joint angles (rad)."""

@@ -11,12 +11,10 @@ the robot afterwards (the thigh patches) are not in it, so it balances on the so
 
 from __future__ import annotations
 
-import tempfile
-
 import numpy as np
 
 from wbopt.controllers.momentum_balance import FlatContact
-from wbopt.controllers.placo_dynamics import PlacoFailure
+from wbopt.controllers.placo_dynamics import PlacoFailure, placo_robot
 from wbopt.errors import ConfigError
 
 
@@ -32,15 +30,11 @@ class PlacoBalance:
         self.contacts = [c if isinstance(c, FlatContact) else FlatContact(**c) for c in contacts]
         if not self.contacts:
             raise ConfigError("controller.contacts", [], "at least one contact is needed")
-        self.placo = placo.RobotWrapper(tempfile.mkdtemp(prefix="wbopt_placo_"), placo.Flags.ignore_collisions,
-                                        robot.urdf_xml)
+        self.placo = placo_robot(robot, "placo_balance")
         for c in self.contacts:
             if not self.placo.model.existFrame(c.frame):
                 raise ConfigError("controller.contacts.frame", c.frame, "not a frame of the URDF (placo's model)")
-        if [str(n) for n in self.placo.model.names[2:]] != robot.joint_names:
-            raise ConfigError("controller", "placo_balance", "placo's joints differ from the robot's")
-        self._set_state(robot.neutral(), np.zeros(robot.nv))
-        s = self.solver = placo.DynamicsSolver(self.placo)  # before kinematics are used: it enables J̇
+        s = self.solver = placo.DynamicsSolver(self.placo)  # it switches on placo's J̇ computation
         s.torque_cost = float(torque_cost)
         s.enable_torque_limits(True)
         for name, effort in zip(robot.joint_names, robot.effort):

@@ -35,25 +35,34 @@ def _without_meshes(xml: str) -> str:
     return xml
 
 
+def placo_robot(robot, key: str):
+    """placo's RobotWrapper (free-flyer root) of `robot`'s URDF text, its joints checked against
+    the robot's; `key` names the controller in errors."""
+    import placo  # optional at import time of wbopt.controllers: only the placo controllers need it
+
+    if getattr(robot, "urdf_xml", None) is None:
+        raise ConfigError("controller", key, f"needs a robot loaded from a URDF file (robot '{robot.name}')")
+    with tempfile.TemporaryDirectory(prefix="wbopt_placo_") as meshes:  # only read while loading
+        wrapper = placo.RobotWrapper(meshes, placo.Flags.ignore_collisions, _without_meshes(robot.urdf_xml))
+    names = [str(n) for n in wrapper.model.names[2:]]  # [0] universe, [1] placo's free flyer
+    if names != robot.joint_names:
+        raise ConfigError("controller", key, f"placo's joints {names} differ from the robot's")
+    return wrapper
+
+
 class PlacoDynamics(Controller):
     """τ (N m) from placo's DynamicsSolver with the priorities α as task weights."""
 
     def __init__(self, robot, tasks, torque_cost: float = 0.0, min_weight: float = 0.0,
                  rest_weight: float = 1e-3, joint_damping: float = 5.0):
-        import placo  # optional at import time of wbopt.controllers: only this controller needs it
+        import placo
 
         super().__init__(robot, tasks)
         for key, value in (("torque_cost", torque_cost), ("min_weight", min_weight), ("rest_weight", rest_weight),
                            ("joint_damping", joint_damping)):
             if not (np.isfinite(value) and value >= 0):
                 raise ConfigError(f"controller.{key}", value, "must be finite and >= 0")
-        if getattr(robot, "urdf_xml", None) is None:
-            raise ConfigError("controller", "placo", f"needs a robot loaded from a URDF file (robot '{robot.name}')")
-        self.placo = placo.RobotWrapper(tempfile.mkdtemp(prefix="wbopt_placo_"), placo.Flags.ignore_collisions,
-                                        _without_meshes(robot.urdf_xml))
-        names = [str(n) for n in self.placo.model.names[2:]]  # [0] universe, [1] placo's free flyer
-        if names != robot.joint_names:
-            raise ConfigError("controller", "placo", f"placo's joints {names} differ from the robot's")
+        self.placo = placo_robot(robot, "placo")
         self.solver = placo.DynamicsSolver(self.placo)  # before any update_kinematics: it enables J̇
         self.solver.mask_fbase(True)  # fixed base: the root does not accelerate, its wrench is free
         self.solver.torque_cost = float(torque_cost)

@@ -1,7 +1,14 @@
 """The stand-up from a chair as a black box (thesis §4.3): the hand-tuned state machine's CoM
 motion as parameters, a MuJoCo rollout under the momentum-based balance controller, the
 fitness φ_co of Eq. 4.3 and the constraints of §4.3 (joint limits, torque limits, ZMP inside
-the feet's support polygon after t_switch: 46 + 46 + 1 = 93) plus `rollout_fell`.
+the feet's support polygon after t_switch: 46 + 46 + 1 = 93) plus `not_standing` and
+`rollout_fell`. The CoM error is measured against a fixed target, the CoM of q_st on the feet
+(not the machine's own end point, which moves with x), and a run that has not risen to within
+`standing_tolerance` of it by T violates `not_standing`: staying seated is never a solution.
+The ZMP is that of the measured foot wrenches (MuJoCo's contact forces; on flat ground it is
+their centre of pressure), so it lies within the soles' contact area: the polygon, the box
+around both soles (they stand level, parallel, side by side) shrunk by `support_margin`, is
+left when the pressure nears a sole's edge — the onset of tipping — or when a foot slides.
 
 Parameters x = [CoM forward shift while leaning (m), CoM rise in x and z (m), lean and rise
 durations (s)]; the baseline is robotology's demo [0.0867, 0.03, 0.17, 2.5, 4.0]. (Learning
@@ -37,7 +44,8 @@ class StandUpProblem:
                  lower=(0.0, -0.05, 0.05, 1.0, 1.5), upper=(0.15, 0.08, 0.25, 5.0, 8.0),
                  machine: dict | None = None, dt: float = 0.01, physics_dt: float = 0.001,
                  duration: float = 12.0, weights=(1.3, 1.0, 3.0), eps_max: float = 200.0,
-                 u_max: float = 2.0e5, b_max: float = 0.05, fall_fitness: float = -1.0, zmp_margin: float = 0.0):
+                 u_max: float = 2.0e5, b_max: float = 0.05, fall_fitness: float = -1.0,
+                 support_margin: float = 0.01, standing_tolerance: float = 0.02):
         self.robot, self.controller = robot, controller
         self.q_seated = _joints(robot, seated_deg, "standup.seated_deg")
         self.q_mid = _joints(robot, intermediate_deg, "standup.intermediate_deg")
@@ -60,14 +68,18 @@ class StandUpProblem:
         self.machine = dict(machine or {})
         self.w = np.asarray(weights, float)
         self.eps_max, self.u_max, self.b_max, self.fall_fitness = eps_max, u_max, b_max, fall_fitness
-        self.zmp_margin = float(zmp_margin)
+        for key, value in (("support_margin", support_margin), ("standing_tolerance", standing_tolerance)):
+            if not (np.isfinite(value) and value >= 0):
+                raise ConfigError(f"standup.{key}", value, "must be finite and >= 0 (m)")
+        self.standing_tolerance = float(standing_tolerance)
+        self.com_target = robot.com(robot.placed_on(robot.neutral(self.q_stand), feet[0]))  # p*_com
         rects = [(robot.frame_placement(self.q0, f).translation, by_frame[f]) for f in feet]
-        # conservative support polygon: the box around both soles' rectangles (feet level and parallel)
-        self.polygon = (min(p[0] - c.half_x for p, c in rects), max(p[0] + c.half_x for p, c in rects),
-                        min(p[1] - c.half_y for p, c in rects), max(p[1] + c.half_y for p, c in rects))
+        m = float(support_margin)  # the box around both soles, shrunk by the margin
+        self.polygon = (min(p[0] - c.half_x for p, c in rects) + m, max(p[0] + c.half_x for p, c in rects) - m,
+                        min(p[1] - c.half_y for p, c in rects) + m, max(p[1] + c.half_y for p, c in rects) - m)
         j = robot.joint_names
         self.constraint_names = ([f"{n}_qmin" for n in j] + [f"{n}_qmax" for n in j] + [f"{n}_tau_min" for n in j]
-                                 + [f"{n}_tau_max" for n in j] + ["zmp_outside_support", "rollout_fell"])
+                                 + [f"{n}_tau_max" for n in j] + ["zmp_outside_support", "not_standing", "rollout_fell"])
 
     dimension = len(PARAMETERS)
     start = None
@@ -88,9 +100,9 @@ class StandUpProblem:
         return self.rollout.run_plan(self.q0, plan)  # the plan travels with it (traj.plan)
 
     def _terms(self, traj) -> np.ndarray:
-        """Eq. 4.3's three sums, each over its normalizer, capped at 1: CoM error to the final
-        target (m·steps), effort Σ‖τ‖² (N²m²), backward CoM motion Σ max(0, −Δx) + max(0, −Δz) (m)."""
-        err = np.linalg.norm(traj.com - traj.plan.com_stand, axis=1).sum()
+        """Eq. 4.3's three sums, each over its normalizer, capped at 1: CoM error to the standing
+        target p*_com (m·steps), effort Σ‖τ‖² (N²m²), backward CoM motion Σ max(0, −Δx) + max(0, −Δz) (m)."""
+        err = np.linalg.norm(traj.com - self.com_target, axis=1).sum()
         effort = float(np.sum(traj.tau ** 2))
         d = np.diff(traj.com[:, [0, 2]], axis=0)
         back = float(np.sum(np.maximum(0.0, -d)))
@@ -105,7 +117,7 @@ class StandUpProblem:
             g = np.zeros(4 * len(r.joint_names))
         zmp = self.zmp_violation(traj)
         fell = 0.0 if traj.status == "ok" else 1.0
-        g = np.r_[g, zmp, fell]
+        g = np.r_[g, zmp, self.not_standing(traj), fell]
         phi = self.fall_fitness if fell else float(-(self.w @ self._terms(traj)) / self.w.sum())
         return Evaluation(phi, -phi, g, bool(np.all(g <= 0)), traj.status, traj.reason, self.final_error(traj))
 
@@ -117,12 +129,17 @@ class StandUpProblem:
         z = traj.zmp[traj.t >= traj.plan.t_switch]
         x0, x1, y0, y1 = self.polygon
         outside = np.max(np.stack([x0 - z[:, 0], z[:, 0] - x1, y0 - z[:, 1], z[:, 1] - y1]), axis=0)
-        return float(np.nanmax(outside)) + self.zmp_margin if len(z) else 0.0
+        return float(np.nanmax(outside)) if len(z) else 0.0
 
-    @staticmethod
-    def final_error(traj) -> float:
-        """Distance (m) of the final CoM to the standing target."""
-        return float(np.linalg.norm(traj.com[-1] - traj.plan.com_stand)) if len(traj.t) else float("nan")
+    def not_standing(self, traj) -> float:
+        """Final CoM distance to p*_com minus the tolerance (m); 1 if the robot never rose."""
+        if not len(traj.t) or traj.plan.log[-1][1] != "rise":
+            return 1.0
+        return self.final_error(traj) - self.standing_tolerance
+
+    def final_error(self, traj) -> float:
+        """Distance (m) of the final CoM to the standing target p*_com."""
+        return float(np.linalg.norm(traj.com[-1] - self.com_target)) if len(traj.t) else float("nan")
 
     def evaluate(self, x) -> Evaluation:
         return self.assess(self.simulate(x))
@@ -136,13 +153,14 @@ class StandUpProblem:
                   "t_standing_s": self.standing_time(traj), "duration_s": float(traj.t[-1]) if len(traj.t) else 0.0,
                   "fitness_terms": dict(zip(("com_error", "effort", "backward"), map(float, terms))),
                   "support_polygon_m": list(self.polygon), "final_errors_m": [ev.final_error],
+                  "com_target_m": self.com_target.tolist(),
                   "fitness_floor": self.fall_fitness}
         return BestRecord(ev, fields, {"standup_trajectory": (self.trajectory_table(traj), ("parquet", "csv")),
                                        "limits": (limits_table(self.robot), ("csv",))})
 
     @staticmethod
     def standing_time(traj, tolerance: float = 0.01):
-        """First time (s) from which the CoM stays within `tolerance` m of the standing target."""
+        """First time (s) from which the CoM stays within `tolerance` m of the machine's end point."""
         plan = traj.plan
         if plan.log[-1][1] != "rise":
             return None

@@ -136,7 +136,7 @@ class OnePlusOneCMA(Optimizer):
                 self._step_size()
             else:
                 h = self._bootstrap_value(violation, cost)
-                if h <= self.f:
+                if np.isfinite(h) and h <= self.f:  # a failed rollout (h = inf, w > 0) never moves the parent
                     self.violation = violation
                     self._success(y, h)
                 else:

@@ -57,9 +57,11 @@ class MujocoPlant:
         self._vadr = np.array([self.model.joint(n).dofadr[0] for n in robot.joint_names])
 
     def set_state(self, q, v) -> None:
-        """Set MuJoCo's state from pinocchio's (q, v)."""
+        """Set MuJoCo's state from pinocchio's (q, v), everything else reset (time, controls,
+        applied forces, the solver's warm start): the same state gives the same rollout."""
         q, v = np.asarray(q, float), np.asarray(v, float)
         d = self.data
+        mujoco.mj_resetData(self.model, d)
         d.qpos[:3] = q[:3]
         d.qpos[3:7] = [q[6], q[3], q[4], q[5]]
         d.qpos[self._qadr] = q[7:]

@@ -53,7 +53,7 @@ class StandUpStateMachine:
         self.switch_force, self.foot_force, self.release_time = switch_force, foot_force, release_time
         self.state, self.entered = "seated", 0.0
         self.t_switch = None      # s, when the thighs began to be released
-        self.seat_force = 0.0     # N, the thighs' share at that moment
+        self.seat_force = None    # N, each seat contact's normal force at that moment
         self.log: list[tuple[float, str]] = [(0.0, "seated")]
 
     def _enter(self, state: str, t: float) -> None:
@@ -63,22 +63,22 @@ class StandUpStateMachine:
     def __call__(self, t: float, foot_normals, seat_normals, controller):
         """(x_d, ẋ_d, ẍ_d) of the CoM and the posture q_j* at time t (s), given MuJoCo's normal
         forces (N) on the feet and on the seat contacts; releases and removes seat contacts."""
-        feet = float(np.sum(foot_normals))
-        if self.state == "seated" and t >= self.t_seated:
+        feet, eps = float(np.sum(foot_normals)), 1e-9  # eps: t = i·dt is not exact in binary
+        if self.state == "seated" and t >= self.t_seated - eps:
             self._enter("lean", t)
         elif self.state == "lean" and self.t_switch is None and feet > self.switch_force:
-            self.t_switch, self.seat_force = t, float(np.sum(seat_normals))
+            self.t_switch, self.seat_force = t, np.asarray(seat_normals, float).copy()
         if self.t_switch is not None and any(c in controller.active for c in self.seat_contacts):
-            left = 1.0 - (t - self.t_switch) / self.release_time
-            for c in self.seat_contacts:
-                if left <= 0:
+            left = 1.0 - (t - self.t_switch) / self.release_time  # each contact from its own force
+            for c, force in zip(self.seat_contacts, self.seat_force):
+                if left <= eps:
                     controller.remove(c)
                 else:
-                    controller.release(c, left * self.seat_force / self.weight)
-            if left <= 0:
+                    controller.release(c, left * max(force, 0.0) / self.weight)
+            if left <= eps:
                 self._enter("feet", t)
-        elif (self.state == "feet" and t - self.entered >= self.t_feet and t - self.log[1][0] >= self.t_lean
-              and np.all(np.asarray(foot_normals) > self.foot_force)):
+        elif (self.state == "feet" and t - self.entered >= self.t_feet - eps
+              and t - self.log[1][0] >= self.t_lean - eps and np.all(np.asarray(foot_normals) > self.foot_force)):
             self._enter("rise", t)
         return self._references(t)
 
