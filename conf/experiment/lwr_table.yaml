@@ -1,11 +1,12 @@
 # @package _global_
 # Thesis §4.1.4: learned soft priorities under the UF against the GHC on the KUKA LWR;
 # run with controller=uf or controller=ghc (2 priorities each, × 5 RBFs = 10 parameters).
-# The thesis ran CMA-ES from random parameters (optimizer=cmaes: exploration 0.1, 80
+# The thesis ran CMA-ES from random parameters (optimizer=cmaes optimizer.x0=random: exploration 0.1, 80
 # generations of pycma's default 10); with check points along the whole links it finds no
 # collision-free candidate in 800 rollouts (seeds 1, 2), so the default is the safe cca
-# from all priorities at 0 (UF: holds the start; GHC: infeasible, cca first finds a
-# feasible point).
+# from each controller's idle profile (optimizer.x0=idle: UF all α = 0, holding the start;
+# GHC all α_ij = 1, every task in the other's null space). From the GHC's all-zero profile
+# (both tasks at once: the forearm hits the plate) cca found no feasible point in 10 of 10 runs.
 defaults:
   - override /robot: lwr
   - override /scene: lwr_table
@@ -15,6 +16,8 @@ defaults:
 experiment_name: lwr_table
 budget: 800
 baseline: null
+optimizer:
+  x0: idle
 sim:
   dt: 0.01
   duration: 10.0     # s, the framework's tf
