@@ -150,3 +150,41 @@ def test_verify_re_simulates_the_stand_up_and_names_what_it_violates(tmp_path):
     assert res.returncode == 0, res.stdout + res.stderr
     assert "| icub_standup_handtuned | momentum | handtuned | 1 | 95 | 1 |" in res.stdout  # not_standing at 6 s
     assert "0 disagree with their best.json" in res.stdout
+
+
+def test_zmp_of_two_known_wrenches():
+    from wbopt.sim.balance_rollout import zmp_of
+
+    # 100 N at (0.1, 0, 0) and 300 N at (−0.1, 0.2, 0): CoP = (−0.05, 0.15); moment of f at p: p × f
+    w = [np.r_[0, 0, 100.0, np.cross([0.1, 0, 0], [0, 0, 100.0])], np.r_[0, 0, 300.0, np.cross([-0.1, 0.2, 0], [0, 0, 300.0])]]
+    np.testing.assert_allclose(zmp_of(w), [-0.05, 0.15], atol=1e-12)
+    assert np.all(np.isnan(zmp_of([np.zeros(6)])))
+
+
+def test_released_contacts_obey_their_bound_and_wrenches_move_between_reference_points(problem):
+    """While a thigh is released to 10 % of m g its QP normal force stays below that (and the
+    contact's minimum is 0); MuJoCo's wrench about the world origin equals the one about the
+    body origin plus p_body × f."""
+    ctrl, plant, robot = problem.controller, problem.plant, problem.robot
+    ctrl.reset()
+    plant.set_state(problem.q0, np.zeros(robot.nv))
+    for _ in range(50):  # settle on the seat
+        q, v = plant.state()
+        plant.step(ctrl.torque(q, v, (problem.com0, np.zeros(3), np.zeros(3)), problem.q_seated), 10)
+    for frame in ("l_thigh", "r_thigh"):
+        ctrl.release(frame, 0.1)
+    q, v = plant.state()
+    ctrl.torque(q, v, (problem.com0, np.zeros(3), np.zeros(3)), problem.q_seated)
+    for frame, f in zip(ctrl.active, ctrl.last_wrenches):  # world axes; the bound is on the contact's z
+        if frame.endswith("thigh"):
+            fz = (robot.frame_placement(q, frame).rotation.T @ f[:3])[2]
+            assert -1e-6 <= fz <= 0.1 * robot.mass * 9.81 + 1e-6
+    geoms = ["l_sole_box", "l_thigh_box"]
+    world = plant.contact_wrench_list(geoms, about_origin=True)
+    local = plant.contact_wrench_list(geoms)
+    for g, w0, wb in zip(geoms, world, local):
+        body = plant.data.xpos[plant.model.geom_bodyid[plant.model.geom(g).id]]
+        assert w0[2] > 10.0
+        np.testing.assert_allclose(w0[3:], wb[3:] + np.cross(body, wb[:3]), atol=1e-9)
+    ctrl.reset()
+    assert ctrl.active == ["l_sole", "r_sole", "l_thigh", "r_thigh"] and set(ctrl.fraction.values()) == {1.0}
