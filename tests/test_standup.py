@@ -188,3 +188,14 @@ def test_released_contacts_obey_their_bound_and_wrenches_move_between_reference_
         np.testing.assert_allclose(w0[3:], wb[3:] + np.cross(body, wb[:3]), atol=1e-9)
     ctrl.reset()
     assert ctrl.active == ["l_sole", "r_sole", "l_thigh", "r_thigh"] and set(ctrl.fraction.values()) == {1.0}
+
+
+def test_the_floor_touching_a_thigh_is_a_fall(problem):
+    """The seated robot lowered by 0.2 m puts its thigh patches through the floor: that contact is
+    named (the soles' own floor contacts are not a fall)."""
+    q = problem.q0.copy()
+    problem.plant.set_state(q, np.zeros(problem.robot.nv))
+    assert problem.rollout._floor_touched_by() == ""
+    q[2] -= 0.2
+    problem.plant.set_state(q, np.zeros(problem.robot.nv))
+    assert problem.rollout._floor_touched_by() in ("l_thigh_box", "r_thigh_box")
