@@ -105,20 +105,22 @@ class MujocoPlant:
     def contact_wrench_list(self, geoms, about_origin: bool = False) -> np.ndarray:
         """`contact_wrenches` of several geoms, (len(geoms), 6), in one pass over the contacts."""
         m, d = self.model, self.data
-        ids = [m.geom(g).id for g in geoms]
-        out = np.zeros((len(ids), 6))
+        slot = {m.geom(g).id: k for k, g in enumerate(geoms)}
+        out = np.zeros((len(slot), 6))
+        if d.ncon == 0:
+            return out
+        con = d.contact  # whole arrays: indexing d.contact[i] builds a wrapper per contact
+        g1, g2, frames, points = con.geom1.tolist(), con.geom2.tolist(), con.frame, con.pos
         local = np.zeros(6)
         for i in range(d.ncon):
-            c = d.contact[i]
-            for k, gid in enumerate(ids):
-                if gid != c.geom1 and gid != c.geom2:
+            for gid, sign in ((g1[i], -1.0), (g2[i], 1.0)):  # the force acts on geom2 as given
+                k = slot.get(gid)
+                if k is None:
                     continue
                 mujoco.mj_contactForce(m, d, i, local)
-                force = c.frame.reshape(3, 3).T @ local[:3]  # frame rows: normal (geom1 → geom2), tangents
-                if c.geom1 == gid:  # the force acts on geom2 as given; on geom1 it is opposite
-                    force = -force
-                r = c.pos - (0.0 if about_origin else d.xpos[m.geom_bodyid[gid]])
-                out[k, :3] += force
-                out[k, 3:] += (r[1] * force[2] - r[2] * force[1], r[2] * force[0] - r[0] * force[2],
-                               r[0] * force[1] - r[1] * force[0])  # r × f (np.cross costs 15 µs)
+                f = sign * (frames[i].reshape(3, 3).T @ local[:3])  # rows: normal (geom1 → geom2), tangents
+                r = points[i] - (0.0 if about_origin else d.xpos[m.geom_bodyid[gid]])
+                out[k, :3] += f
+                out[k, 3:] += (r[1] * f[2] - r[2] * f[1], r[2] * f[0] - r[0] * f[2],
+                               r[0] * f[1] - r[1] * f[0])  # r × f (np.cross costs 15 µs)
         return out
