@@ -199,3 +199,22 @@ def test_the_floor_touching_a_thigh_is_a_fall(problem):
     q[2] -= 0.2
     problem.plant.set_state(q, np.zeros(problem.robot.nv))
     assert problem.rollout._floor_touched_by() in ("l_thigh_box", "r_thigh_box")
+
+
+def test_a_com_trajectory_stands_up_in_4_5_s():
+    """experiment=icub_standup (plan com_rbf, 15 parameters): the hand-chosen trajectory stands up
+    in T = 4.5 s, the thighs released at t_switch = 1.5 s, and ends within 2 cm of q_st's CoM."""
+    exp, _ = prepare(compose_config(["experiment=icub_standup"]))
+    p = exp.problem
+    assert p.dimension == 15 and p.parameter_names()[:2] == ["com_x_w0", "com_x_w1"]
+    x = np.asarray(compose_config(["experiment=icub_standup"]).baseline, float)
+    traj = p.simulate(x)
+    ev = p.assess(traj)
+    g = dict(zip(p.constraint_names, ev.g))
+    assert traj.status == "ok" and [s for _, s in traj.plan.log] == ["seated", "release", "rise"]
+    assert traj.plan.t_switch == pytest.approx(1.5) and traj.t[-1] == pytest.approx(4.49)
+    assert g["not_standing"] < 0 and g["rollout_fell"] == 0  # measured 8 mm from the target
+    assert np.all(traj.seat_normal[traj.t >= 1.75] < 1.0)
+    with pytest.raises(ConfigError) as err:
+        prepare(compose_config(["experiment=icub_standup", "standup.plan=spline"]))
+    assert str(err.value) == "standup.plan='spline': expected one of ['machine', 'com_rbf']"

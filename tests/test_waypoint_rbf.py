@@ -36,5 +36,6 @@ def test_bad_settings():
     with pytest.raises(ConfigError) as err:
         WaypointRBF([[0.0, 1.0], [0.0, 2.0]])
     assert str(err.value) == "parametrization.waypoints=[[0.0, 1.0], [0.0, 2.0]]: phases must be distinct, in [0, 1]"
-    with pytest.raises(ValueError, match="must be >= 0 and not all 0"):
-        TimeLaw(1.0).phase([0, 0, 0, 0, 0], [0.5])
+    with pytest.raises(ValueError, match="must be >= 0"):
+        TimeLaw(1.0).phase([0, 0, -1, 0, 0], [0.5])
+    np.testing.assert_allclose(TimeLaw(1.0).phase([0, 0, 0, 0, 0], [0.25, 0.5]), [0.25, 0.5], atol=1e-9)

@@ -10,9 +10,11 @@ their centre of pressure), so it lies within the soles' contact area: the polygo
 around both soles (they stand level, parallel, side by side) shrunk by `support_margin`, is
 left when the pressure nears a sole's edge — the onset of tipping — or when a foot slides.
 
-Parameters x = [CoM forward shift while leaning (m), CoM rise in x and z (m), lean and rise
-durations (s)]; the baseline is robotology's demo [0.0867, 0.03, 0.17, 2.5, 4.0]. (Learning
-the CoM trajectory itself, with RBF networks, is the next step: thesis §4.3, Eq. 3.34-3.38.)
+Two plans, by `plan`: "machine" (the hand-tuned state machine; x = [CoM forward shift while
+leaning (m), CoM rise in x and z (m), lean and rise durations (s)], baseline robotology's demo
+[0.0867, 0.03, 0.17, 2.5, 4.0]) or "com_rbf" (thesis §4.3: the CoM's x and z through fixed start
+and end waypoints, 5 RBF weights each, and 5 time-law weights; the thighs released at
+`t_switch`; sim.CoMTrajectoryPlan).
 """
 
 from __future__ import annotations
@@ -23,10 +25,12 @@ import pandas as pd
 from wbopt.errors import ConfigError
 from wbopt.objectives.problem import BestRecord, Evaluation, limits_table
 from wbopt.sim.balance_rollout import BalanceRollout
+from wbopt.sim.com_trajectory_plan import CoMTrajectoryPlan
 from wbopt.sim.mujoco_plant import MujocoPlant
 from wbopt.sim.standup import StandUpStateMachine
 
-PARAMETERS = ("com_forward_m", "com_rise_x_m", "com_rise_z_m", "t_lean_s", "t_rise_s")
+PARAMETERS = {"machine": ("com_forward_m", "com_rise_x_m", "com_rise_z_m", "t_lean_s", "t_rise_s"),
+              "com_rbf": tuple(f"{a}_w{k}" for a in ("com_x", "com_z", "time") for k in range(5))}
 
 
 def _joints(robot, degrees: dict, key: str) -> np.ndarray:
@@ -45,7 +49,8 @@ class StandUpProblem:
                  machine: dict | None = None, dt: float = 0.01, physics_dt: float = 0.001,
                  duration: float = 12.0, weights=(1.3, 1.0, 3.0), eps_max: float = 200.0,
                  u_max: float = 2.0e5, b_max: float = 0.05, fall_fitness: float = -1.0,
-                 support_margin: float = 0.01, standing_tolerance: float = 0.02):
+                 support_margin: float = 0.01, standing_tolerance: float = 0.02, plan: str = "machine",
+                 t_switch: float = 1.5):
         self.robot, self.controller = robot, controller
         self.q_seated = _joints(robot, seated_deg, "standup.seated_deg")
         self.q_mid = _joints(robot, intermediate_deg, "standup.intermediate_deg")
@@ -62,9 +67,13 @@ class StandUpProblem:
                                       duration=duration, seat_geoms=[f"{f}_box" for f in seat_contacts])
         self.q0 = robot.placed_on(robot.neutral(self.q_seated), feet[0])
         self.com0 = robot.com(self.q0)
+        if plan not in PARAMETERS:
+            raise ConfigError("standup.plan", plan, f"expected one of {list(PARAMETERS)}")
+        self.plan, self.t_switch, self.duration, self.dt = plan, float(t_switch), float(duration), float(dt)
+        n = len(PARAMETERS[plan])
         self.lower, self.upper = np.asarray(lower, float), np.asarray(upper, float)
-        if self.lower.shape != (5,) or self.upper.shape != (5,) or not np.all(self.upper > self.lower):
-            raise ConfigError("standup.upper", list(upper), f"needs 5 values above lower {list(lower)}")
+        if self.lower.shape != (n,) or self.upper.shape != (n,) or not np.all(self.upper > self.lower):
+            raise ConfigError("standup.upper", list(upper), f"needs {n} values above lower {list(lower)}")
         self.machine = dict(machine or {})
         self.w = np.asarray(weights, float)
         self.eps_max, self.u_max, self.b_max, self.fall_fitness = eps_max, u_max, b_max, fall_fitness
@@ -81,19 +90,27 @@ class StandUpProblem:
         self.constraint_names = ([f"{n}_qmin" for n in j] + [f"{n}_qmax" for n in j] + [f"{n}_tau_min" for n in j]
                                  + [f"{n}_tau_max" for n in j] + ["zmp_outside_support", "not_standing", "rollout_fell"])
 
-    dimension = len(PARAMETERS)
     start = None
+
+    @property
+    def dimension(self) -> int:
+        return len(PARAMETERS[self.plan])
 
     @property
     def bounds(self):
         return self.lower.copy(), self.upper.copy()
 
     def parameter_names(self) -> list[str]:
-        return list(PARAMETERS)
+        return list(PARAMETERS[self.plan])
 
     def simulate(self, x):
-        forward, rise_x, rise_z, t_lean, t_rise = (float(v) for v in x)
         self.controller.reset()
+        if self.plan == "com_rbf":
+            plan = CoMTrajectoryPlan(x, self.com0, self.com_target, self.q_seated, self.q_mid, self.q_stand,
+                                     self.seat_contacts, self.robot.mass * 9.81, duration=self.duration,
+                                     t_switch=self.t_switch, dt=self.dt, **self.machine)
+            return self.rollout.run_plan(self.q0, plan)
+        forward, rise_x, rise_z, t_lean, t_rise = (float(v) for v in x)
         plan = StandUpStateMachine(self.com0, self.q_seated, self.q_mid, self.q_stand, self.seat_contacts,
                                    self.robot.mass * 9.81, com_forward=forward, com_rise=(rise_x, 0.0, rise_z),
                                    t_lean=t_lean, t_rise=t_rise, **self.machine)

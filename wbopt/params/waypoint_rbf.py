@@ -11,7 +11,7 @@ f_i by the free sum; from Eq. 3.35 the condition reads A c = b with
 A_ij = ψ^c_j(μ^c_i) and b_i = f_i S(μ^c_i) − Σ_k π_k ψ_k(μ^c_i) (tested to 1e-9).
 
 The time law maps t ∈ [0, T] to s(t) = W(t) / W(T), W(t) = ∫₀ᵗ w, w(t) the normalized RBF sum
-of non-negative weights: monotone, s(0) = 0, s(T) = 1 (our reading of "a third RBF network
+of non-negative weights (+1e-9, so that all 0 is a constant rate): monotone, s(0) = 0, s(T) = 1 (our reading of "a third RBF network
 to model the time law"; the thesis gives no formula).
 """
 
@@ -74,8 +74,9 @@ class TimeLaw:
 
     def phase(self, weights, t) -> np.ndarray:
         w = np.asarray(weights, dtype=float).reshape(self.n_rbf)
-        if np.any(w < 0) or not np.any(w > 0):
-            raise ValueError(f"time-law weights must be >= 0 and not all 0, got {w.tolist()}")
+        if np.any(w < 0):
+            raise ValueError(f"time-law weights must be >= 0, got {w.tolist()}")
+        w = w + 1e-9  # all 0 (a corner of the [0, 2] box) then means a constant rate
         P = _psi(self._t, self.centres, self.width)
         rate = (P @ w) / P.sum(axis=1)
         W = np.concatenate([[0.0], np.cumsum(0.5 * (rate[1:] + rate[:-1]) * np.diff(self._t))])  # trapezoids
