@@ -218,3 +218,8 @@ def test_a_com_trajectory_stands_up_in_4_5_s():
     with pytest.raises(ConfigError) as err:
         prepare(compose_config(["experiment=icub_standup", "standup.plan=spline"]))
     assert str(err.value) == "standup.plan='spline': expected one of ['machine', 'com_rbf']"
+
+
+def test_icub_standup_learns_with_cca_by_default():
+    cfg = compose_config(["experiment=icub_standup"])
+    assert cfg.optimizer.name == "cca" and cfg.optimizer.x0 == "baseline" and cfg.budget == 1000

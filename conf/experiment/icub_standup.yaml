@@ -9,6 +9,7 @@
 # for its own CoM coordinates). baseline: a hand-chosen trajectory that stands up (README).
 defaults:
   - icub_standup_handtuned
+  - override /optimizer: cca
   - _self_
 experiment_name: icub_standup
 budget: 1000
