@@ -10,7 +10,7 @@ from __future__ import annotations
 import numpy as np
 
 from wbopt.params.waypoint_rbf import TimeLaw, WaypointRBF
-from wbopt.sim.standup import minimum_jerk
+from wbopt.sim.standup import minimum_jerk, release_step
 
 
 class CoMTrajectoryPlan:
@@ -43,13 +43,8 @@ class CoMTrajectoryPlan:
             self.t_switch, self.seat_force = t, np.asarray(seat_normals, float).copy()
             self.log.append((t, "release"))
         if self.t_switch is not None and any(c in controller.active for c in self.seat_contacts):
-            left = 1.0 - (t - self.t_switch) / self.release_time
-            for c, force in zip(self.seat_contacts, self.seat_force):
-                if left <= eps:
-                    controller.remove(c)
-                else:
-                    controller.release(c, left * max(force, 0.0) / self.weight)
-            if left <= eps:
+            if release_step(controller, self.seat_contacts, self.seat_force, self.weight, t, self.t_switch,
+                            self.release_time):
                 self.log.append((t, "rise"))  # feet only (named as the machine's last state)
         i = min(int(round(t / (self._t[1] - self._t[0]))), len(self._t) - 1)
         com = (self._pos[i], self._vel[i], self._acc[i])

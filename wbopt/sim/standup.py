@@ -33,6 +33,20 @@ def minimum_jerk(a, b, duration: float, t: float):
     return a + s * (b - a), ds * (b - a), dds * (b - a)
 
 
+def release_step(controller, contacts, forces, weight: float, t: float, t_switch: float,
+                 release_time: float) -> bool:
+    """One control step of releasing `contacts` (their normal forces at t_switch: `forces`, N):
+    each bound ramps from its own force to 0 over release_time; at the end they are removed.
+    True once removed."""
+    left = 1.0 - (t - t_switch) / release_time
+    for c, force in zip(contacts, forces):
+        if left <= 1e-9:  # t = i·dt is not exact in binary
+            controller.remove(c)
+        else:
+            controller.release(c, left * max(force, 0.0) / weight)
+    return left <= 1e-9
+
+
 class StandUpStateMachine:
     """References for the balance controller per control step; switches its contacts."""
 
@@ -69,13 +83,8 @@ class StandUpStateMachine:
         elif self.state == "lean" and self.t_switch is None and feet > self.switch_force:
             self.t_switch, self.seat_force = t, np.asarray(seat_normals, float).copy()
         if self.t_switch is not None and any(c in controller.active for c in self.seat_contacts):
-            left = 1.0 - (t - self.t_switch) / self.release_time  # each contact from its own force
-            for c, force in zip(self.seat_contacts, self.seat_force):
-                if left <= eps:
-                    controller.remove(c)
-                else:
-                    controller.release(c, left * max(force, 0.0) / self.weight)
-            if left <= eps:
+            if release_step(controller, self.seat_contacts, self.seat_force, self.weight, t, self.t_switch,
+                            self.release_time):
                 self._enter("feet", t)
         elif (self.state == "feet" and t - self.entered >= self.t_feet - eps
               and t - self.log[1][0] >= self.t_lean - eps and np.all(np.asarray(foot_normals) > self.foot_force)):
