@@ -38,9 +38,7 @@ FEET = [FlatContact("l_sole", 0.07, 0.03), FlatContact("r_sole", 0.07, 0.03)]
 
 def floor_step(robot, plant, q, v, fids, substeps: int) -> None:
     model, data = robot.model, robot.data
-    pin.computeAllTerms(model, data, q, v)  # also the centroidal momentum
-    pin.forwardKinematics(model, data, q, v, np.zeros(robot.nv))
-    pin.updateFramePlacements(model, data)
+    pin.computeAllTerms(model, data, q, v)  # also the centroidal momentum and the kinematics at q̈ = 0
     for fid in fids:
         pin.getFrameJacobian(model, data, fid, pin.LOCAL_WORLD_ALIGNED)
         pin.getFrameClassicalAcceleration(model, data, fid, pin.LOCAL_WORLD_ALIGNED)

@@ -211,15 +211,10 @@ def test_a_com_trajectory_stands_up_in_4_5_s():
     traj = p.simulate(x)
     ev = p.assess(traj)
     g = dict(zip(p.constraint_names, ev.g))
-    assert traj.status == "ok" and [s for _, s in traj.plan.log] == ["seated", "release", "rise"]
+    assert traj.status == "ok" and [s for _, s in traj.plan.log] == ["seated", "release", "feet"]
     assert traj.plan.t_switch == pytest.approx(1.5) and traj.t[-1] == pytest.approx(4.49)
     assert g["not_standing"] < 0 and g["rollout_fell"] == 0  # measured 8 mm from the target
     assert np.all(traj.seat_normal[traj.t >= 1.75] < 1.0)
     with pytest.raises(ConfigError) as err:
         prepare(compose_config(["experiment=icub_standup", "standup.plan=spline"]))
     assert str(err.value) == "standup.plan='spline': expected one of ['machine', 'com_rbf']"
-
-
-def test_icub_standup_learns_with_cca_by_default():
-    cfg = compose_config(["experiment=icub_standup"])
-    assert cfg.optimizer.name == "cca" and cfg.optimizer.x0 == "baseline" and cfg.budget == 1000

@@ -40,9 +40,10 @@ class FlatContact:
     half_y: float
 
 
-def contact_rows(R: np.ndarray, c: FlatContact, mu: float, mu_torsion: float, f_min: float):
-    """C f ≤ d for one contact's world-axes wrench f = [force; moment about the frame origin]."""
-    rows = np.array([
+def local_contact_rows(c: FlatContact, mu: float, mu_torsion: float) -> np.ndarray:
+    """C_local (11×6) with C_local f_local ≤ d for a wrench [force; moment about the frame origin]
+    in the contact frame; d = [−f_min, 0, …]. Constant per contact."""
+    return np.array([
         [0, 0, -1, 0, 0, 0],                 # f_z ≥ f_min
         [1, 0, -mu, 0, 0, 0], [-1, 0, -mu, 0, 0, 0],   # |f_x| ≤ μ f_z
         [0, 1, -mu, 0, 0, 0], [0, -1, -mu, 0, 0, 0],   # |f_y| ≤ μ f_z
@@ -50,11 +51,11 @@ def contact_rows(R: np.ndarray, c: FlatContact, mu: float, mu_torsion: float, f_
         [0, 0, -c.half_x, 0, 1, 0], [0, 0, -c.half_x, 0, -1, 0],   # CoP_x = −m_y / f_z inside ±half_x
         [0, 0, -mu_torsion, 0, 0, 1], [0, 0, -mu_torsion, 0, 0, -1],   # |m_z| ≤ μ_t f_z
     ], dtype=float)
-    local = np.zeros((6, 6))
-    local[:3, :3] = local[3:, 3:] = R.T  # the rows are written in the contact frame
-    d = np.zeros(len(rows))
-    d[0] = -f_min
-    return rows @ local, d
+
+
+def world_rows(local: np.ndarray, R: np.ndarray) -> np.ndarray:
+    """The rows for a world-axes wrench: f_local = Rᵀ f for the force and the moment."""
+    return np.hstack([local[:, :3] @ R.T, local[:, 3:] @ R.T])
 
 
 _I3 = np.eye(3)
@@ -86,7 +87,8 @@ class MomentumBalance:
             np.broadcast_to(np.asarray(posture_kd, float), (n,)).copy()
         self.mu, self.mu_t, self.f_min = float(friction), float(torsional_friction), float(min_normal_force)
         self.reg, self.damping, self.solver = float(wrench_regularization), float(pinv_damping), solver
-        self.frame_ids = [robot.model.getFrameId(c.frame) for c in self.contacts]
+        self._frame_id = {c.frame: robot.model.getFrameId(c.frame) for c in self.contacts}
+        self._rows = {c.frame: local_contact_rows(c, self.mu, self.mu_t) for c in self.contacts}
         self.mass = robot.mass
         self._initial = list(self.contacts)
         self.fraction = {c.frame: 1.0 for c in self.contacts}  # normal-force bound, fraction of m g
@@ -96,7 +98,6 @@ class MomentumBalance:
     def reset(self) -> None:
         """Back to the configured contact set, none released (before each rollout)."""
         self.contacts = list(self._initial)
-        self.frame_ids = [self.robot.model.getFrameId(c.frame) for c in self.contacts]
         self.fraction = {c.frame: 1.0 for c in self.contacts}
 
     @property
@@ -114,7 +115,7 @@ class MomentumBalance:
         i = self.active.index(frame)
         if len(self.contacts) == 1:
             raise ValueError("the last contact cannot be removed")
-        del self.contacts[i], self.frame_ids[i], self.fraction[frame]
+        del self.contacts[i], self.fraction[frame]
 
     def torque(self, q, v, com_ref, posture_ref) -> np.ndarray:
         """`com_ref` = (x_d, ẋ_d, ẍ_d) (m, m/s, m/s²); `posture_ref` = joint angles (rad)."""
@@ -132,13 +133,14 @@ class MomentumBalance:
         b[2] += self.mass * 9.81
         b[3:] = -self.k_ang * L
 
-        pin.forwardKinematics(model, data, q, v, np.zeros(nv))
-        pin.updateFramePlacements(model, data)
+        # computeAllTerms has done the kinematics with q̈ = 0: the frame Jacobians (which also place
+        # their frames) and classical accelerations (J̇ν) below need no second pass
         Jc = np.zeros((6 * k, nv))
         drift = np.zeros(6 * k)
         A = np.zeros((6, 6 * k))
         C, d = [], []
-        for i, (c, fid) in enumerate(zip(self.contacts, self.frame_ids)):
+        for i, c in enumerate(self.contacts):
+            fid = self._frame_id[c.frame]
             Jc[6 * i:6 * i + 6] = pin.getFrameJacobian(model, data, fid, pin.LOCAL_WORLD_ALIGNED)
             acc = pin.getFrameClassicalAcceleration(model, data, fid, pin.LOCAL_WORLD_ALIGNED)
             drift[6 * i:6 * i + 6] = acc.vector
@@ -146,8 +148,11 @@ class MomentumBalance:
             A[:3, 6 * i:6 * i + 3] = A[3:, 6 * i + 3:6 * i + 6] = _I3
             A[3:, 6 * i:6 * i + 3] = pin.skew(oMf.translation - x)
             fraction = self.fraction[c.frame]
-            Ci, di = contact_rows(oMf.rotation, c, self.mu, self.mu_t, self.f_min if fraction == 1.0 else 0.0)
-            if fraction < 1.0:  # being released: f_z ≤ fraction · m g (contact frame's z)
+            Ci = world_rows(self._rows[c.frame], oMf.rotation)
+            di = np.zeros(len(Ci))
+            if fraction == 1.0:
+                di[0] = -self.f_min
+            else:  # being released: no minimum, f_z ≤ fraction · m g (contact frame's z)
                 Ci = np.vstack([Ci, -Ci[0]])
                 di = np.append(di, fraction * self.mass * 9.81)
             block = np.zeros((len(Ci), 6 * k))
@@ -157,7 +162,8 @@ class MomentumBalance:
         C, d = np.vstack(C), np.concatenate(d)
 
         Minv = np.linalg.inv(M)
-        Lam = Jc @ Minv[:, 6:]  # J_c M⁻¹ Sᵀ, (6k, n)
+        Jc_Minv = Jc @ Minv
+        Lam = Jc_Minv[:, 6:]  # J_c M⁻¹ Sᵀ, (6k, n)
         Lam_pinv = Lam.T @ np.linalg.inv(Lam @ Lam.T + self.damping * np.eye(6 * k))
         N = np.eye(nv - 6) - Lam_pinv @ Lam
         Mb, Mbj = M[:6, :6], M[:6, 6:]
@@ -168,8 +174,8 @@ class MomentumBalance:
         # torque gains on the light wrists and shoulders are unstable at any practical control step
         Mj_bar = M[6:, 6:] - Mbj.T @ Mb_inv_Mbj
         u0 = Mj_bar @ (-self.posture_kp * (qj - np.asarray(posture_ref, float)) - self.posture_kd * vj)
-        tau_model = Lam_pinv @ (Jc @ Minv @ h - drift) + N @ (h[6:] - Mb_inv_Mbj.T @ h[:6] + u0)
-        Sigma = -(Lam_pinv @ Jc @ Minv @ Jc.T + N @ (Jj.T - Mb_inv_Mbj.T @ Jb.T))
+        tau_model = Lam_pinv @ (Jc_Minv @ h - drift) + N @ (h[6:] - Mb_inv_Mbj.T @ h[:6] + u0)
+        Sigma = -(Lam_pinv @ (Jc_Minv @ Jc.T) + N @ (Jj.T - Mb_inv_Mbj.T @ Jb.T))
 
         f = self._wrenches(tau_model, Sigma, A, b, C, d)
         self.last_wrenches = f.reshape(k, 6)

@@ -13,26 +13,19 @@ text (meshes removed) with a free-flyer root masked (fixed base), checked agains
 
 from __future__ import annotations
 
-import re
 import tempfile
 
 import numpy as np
 
 from wbopt.controllers.base import Controller
 from wbopt.errors import ConfigError, NumericalFailure
+from wbopt.robots.urdf_prep import strip_meshes
 from wbopt.tasks.frame_position import FramePositionTask
 from wbopt.tasks.joint_posture import JointPostureTask
 
 
 class PlacoFailure(NumericalFailure):
     """placo's QP had no solution at this state."""
-
-
-def _without_meshes(xml: str) -> str:
-    """placo loads visual meshes even when told to ignore collisions; the dynamics need none."""
-    for tag in ("visual", "collision"):
-        xml = re.sub(rf"<{tag}\b.*?</{tag}>", "", xml, flags=re.S)
-    return xml
 
 
 def placo_robot(robot, key: str):
@@ -42,8 +35,9 @@ def placo_robot(robot, key: str):
 
     if getattr(robot, "urdf_xml", None) is None:
         raise ConfigError("controller", key, f"needs a robot loaded from a URDF file (robot '{robot.name}')")
+    # placo loads visual meshes even when told to ignore collisions: strip them
     with tempfile.TemporaryDirectory(prefix="wbopt_placo_") as meshes:  # only read while loading
-        wrapper = placo.RobotWrapper(meshes, placo.Flags.ignore_collisions, _without_meshes(robot.urdf_xml))
+        wrapper = placo.RobotWrapper(meshes, placo.Flags.ignore_collisions, strip_meshes(robot.urdf_xml))
     names = [str(n) for n in wrapper.model.names[2:]]  # [0] universe, [1] placo's free flyer
     if names != robot.joint_names:
         raise ConfigError("controller", key, f"placo's joints {names} differ from the robot's")

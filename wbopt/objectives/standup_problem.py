@@ -150,7 +150,7 @@ class StandUpProblem:
 
     def not_standing(self, traj) -> float:
         """Final CoM distance to p*_com minus the tolerance (m); 1 if the robot never rose."""
-        if not len(traj.t) or traj.plan.log[-1][1] != "rise":
+        if not len(traj.t) or not traj.plan.risen:
             return 1.0
         return self.final_error(traj) - self.standing_tolerance
 
@@ -179,7 +179,7 @@ class StandUpProblem:
     def standing_time(traj, tolerance: float = 0.01):
         """First time (s) from which the CoM stays within `tolerance` m of the machine's end point."""
         plan = traj.plan
-        if plan.log[-1][1] != "rise":
+        if not plan.risen:
             return None
         far = np.linalg.norm(traj.com - plan.com_stand, axis=1) > tolerance
         if far[-1]:

@@ -14,6 +14,7 @@ import pinocchio as pin
 
 from wbopt.errors import ConfigError
 from wbopt.robots.assets import find_installed_urdf
+from wbopt.robots.robot_model import continuous_to_revolute
 from wbopt.robots.urdf_prep import simulation_urdf
 
 
@@ -112,7 +113,7 @@ def load_floating_urdf_robot(name: str, urdf: str, distribution: str = "example-
         if joint not in movable:
             raise ConfigError("robot.keep_joints", joint, f"robot '{name}' has no such joint")
     prepared = simulation_urdf(xml, [j for j in movable if j not in keep], inertia_radius)
-    prepared = re.sub(r'type\s*=\s*"continuous"', 'type="revolute"', prepared)
+    prepared = continuous_to_revolute(prepared)
     model = pin.buildModelFromXML(prepared, pin.JointModelFreeFlyer())
     robot = FloatingBaseRobot(name, model, prepared)
     for frame in extra_frames:

@@ -51,7 +51,7 @@ class RobotModel:
         return arr
 
 
-def _continuous_to_revolute(xml: str) -> str:
+def continuous_to_revolute(xml: str) -> str:
     # Continuous joints become revolute with their URDF limits (±2π on the Jaco) so that
     # q has one coordinate per joint and joint-limit constraints apply to every joint.
     return re.sub(r'type\s*=\s*"continuous"', 'type="revolute"', xml)
@@ -71,7 +71,7 @@ def load_urdf_robot(
     Limits come from the URDF; `position_limits_deg` ([[lo, hi], ...], degrees),
     `effort_limits` (N m) and `velocity_limits_deg` (deg/s) override them.
     """
-    xml = _continuous_to_revolute(find_installed_urdf(distribution, urdf).read_text())
+    xml = continuous_to_revolute(find_installed_urdf(distribution, urdf).read_text())
     robot = robot_with_limits(name, _model_from_xml(xml, urdf), position_limits_deg, effort_limits,
                               velocity_limits_deg)
     robot.urdf_xml = xml  # for controllers that build their own model of it (controller=placo)
@@ -80,7 +80,7 @@ def load_urdf_robot(
 
 def build_urdf_model(urdf: str, distribution: str) -> pin.Model:
     """The pinocchio model of an installed URDF, continuous joints made revolute; fixed base only."""
-    return _model_from_xml(_continuous_to_revolute(find_installed_urdf(distribution, urdf).read_text()), urdf)
+    return _model_from_xml(continuous_to_revolute(find_installed_urdf(distribution, urdf).read_text()), urdf)
 
 
 def _model_from_xml(xml: str, urdf: str) -> pin.Model:

@@ -35,12 +35,17 @@ def _bounded_inertial(block: str, radius: float) -> str:
     return _INERTIA.sub(fix, block)
 
 
+def strip_meshes(xml: str) -> str:
+    """`xml` without its visual and collision elements (the dynamics need neither)."""
+    return _COLLISION.sub("", _VISUAL.sub("", xml))
+
+
 def simulation_urdf(xml: str, locked_joints=(), inertia_radius: float = 0.03) -> str:
     """`xml` without visual/collision meshes, with `locked_joints` made fixed (at 0) and every
     massive link's inertia at least a solid sphere's of `inertia_radius` (m)."""
     if not inertia_radius > 0:
         raise ConfigError("robot.inertia_radius", inertia_radius, "must be > 0 (m)")
-    out = _COLLISION.sub("", _VISUAL.sub("", xml))
+    out = strip_meshes(xml)
     out = _INERTIAL.sub(lambda m: _bounded_inertial(m.group(0), inertia_radius), out)
     for joint in locked_joints:
         pattern = re.compile(rf'(<joint\s+name="{re.escape(joint)}"\s+type=")(revolute|continuous|prismatic)(")')

@@ -9,7 +9,7 @@ numerical failure of the controller.
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 
 import numpy as np
 
@@ -37,8 +37,7 @@ class BalanceTrajectory:
     seat_normal: np.ndarray | None = None  # N, (T, n_seat) on the seat contact geoms
     com_ref: np.ndarray | None = None      # m, (T, 3)
     q: np.ndarray | None = None            # (T, nq) pinocchio configurations
-    events: list = field(default_factory=list)  # (t, what) from the reference plan
-    plan: object = None                         # the reference plan that drove the rollout
+    plan: object = None                    # the reference plan that drove the rollout (its log, t_switch)
 
 
 def zmp_of(wrenches) -> np.ndarray:
@@ -75,7 +74,7 @@ class BalanceRollout:
         per control step from the measured contact forces (it may switch the controller's contacts)."""
         plant, robot = self.plant, self.robot
         plant.set_state(q0, np.zeros(robot.nv))
-        root = plant.model.body(plant.model.jnt_bodyid[0]).id  # the free joint's body
+        root = plant.model.jnt_bodyid[0]  # the free joint's body
         z0 = plant.data.xpos[root][2]
         T, k, s = self.steps, len(self.foot_geoms), len(self.seat_geoms)
         ts, coms, taus, normals = np.empty(T), np.empty((T, 3)), np.empty((T, robot.nv - 6)), np.empty((T, k))
@@ -110,7 +109,7 @@ class BalanceRollout:
                 break
         plant.data.xfrc_applied[:] = 0.0
         return BalanceTrajectory(ts[:m], coms[:m], taus[:m], normals[:m], status, reason, zmps[:m], seats[:m],
-                                 refs[:m], qs[:m], list(getattr(plan, "log", [])), plan)
+                                 refs[:m], qs[:m], plan)
 
     def _floor_touched_by(self) -> str:
         """Name of a geom other than the feet in contact with the floor, or ''."""

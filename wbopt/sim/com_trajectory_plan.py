@@ -37,6 +37,11 @@ class CoMTrajectoryPlan:
         self.seat_force = None
         self.log: list[tuple[float, str]] = [(0.0, "seated")]
 
+    @property
+    def risen(self) -> bool:
+        """Whether the seat contacts are gone (the robot is on its feet, rising to T)."""
+        return self.log[-1][1] == "feet"
+
     def __call__(self, t: float, foot_normals, seat_normals, controller):
         eps = 1e-9
         if self.t_switch is None and t >= self.t_switch_at - eps:
@@ -45,7 +50,7 @@ class CoMTrajectoryPlan:
         if self.t_switch is not None and any(c in controller.active for c in self.seat_contacts):
             if release_step(controller, self.seat_contacts, self.seat_force, self.weight, t, self.t_switch,
                             self.release_time):
-                self.log.append((t, "rise"))  # feet only (named as the machine's last state)
+                self.log.append((t, "feet"))
         i = min(int(round(t / (self._t[1] - self._t[0]))), len(self._t) - 1)
         com = (self._pos[i], self._vel[i], self._acc[i])
         if t < self.t_switch_at:

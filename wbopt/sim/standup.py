@@ -20,9 +20,6 @@ import numpy as np
 
 from wbopt.errors import ConfigError
 
-STATES = ("seated", "lean", "feet", "rise")
-
-
 def minimum_jerk(a, b, duration: float, t: float):
     """Position, velocity, acceleration of the quintic from a to b (rest to rest) at time t."""
     a, b = np.asarray(a, float), np.asarray(b, float)
@@ -66,9 +63,15 @@ class StandUpStateMachine:
         self.t_seated, self.t_lean, self.t_feet, self.t_rise = t_seated, t_lean, t_feet, t_rise
         self.switch_force, self.foot_force, self.release_time = switch_force, foot_force, release_time
         self.state, self.entered = "seated", 0.0
+        self.t_lean_start = None  # s
         self.t_switch = None      # s, when the thighs began to be released
         self.seat_force = None    # N, each seat contact's normal force at that moment
         self.log: list[tuple[float, str]] = [(0.0, "seated")]
+
+    @property
+    def risen(self) -> bool:
+        """Whether the plan reached its last stage (on the feet, rising): what `not_standing` asks."""
+        return self.state == "rise"
 
     def _enter(self, state: str, t: float) -> None:
         self.state, self.entered = state, t
@@ -80,6 +83,7 @@ class StandUpStateMachine:
         feet, eps = float(np.sum(foot_normals)), 1e-9  # eps: t = i·dt is not exact in binary
         if self.state == "seated" and t >= self.t_seated - eps:
             self._enter("lean", t)
+            self.t_lean_start = t
         elif self.state == "lean" and self.t_switch is None and feet > self.switch_force:
             self.t_switch, self.seat_force = t, np.asarray(seat_normals, float).copy()
         if self.t_switch is not None and any(c in controller.active for c in self.seat_contacts):
@@ -87,7 +91,7 @@ class StandUpStateMachine:
                             self.release_time):
                 self._enter("feet", t)
         elif (self.state == "feet" and t - self.entered >= self.t_feet - eps
-              and t - self.log[1][0] >= self.t_lean - eps and np.all(np.asarray(foot_normals) > self.foot_force)):
+              and t - self.t_lean_start >= self.t_lean - eps and np.all(np.asarray(foot_normals) > self.foot_force)):
             self._enter("rise", t)
         return self._references(t)
 
@@ -95,8 +99,7 @@ class StandUpStateMachine:
         if self.state == "seated":
             return (self.com_start, np.zeros(3), np.zeros(3)), self.q[0]
         if self.state in ("lean", "feet"):
-            lean_start = self.log[1][0]
-            com = minimum_jerk(self.com_start, self.com_lean, self.t_lean, t - lean_start)
-            return com, minimum_jerk(self.q[0], self.q[1], self.t_lean, t - lean_start)[0]
+            com = minimum_jerk(self.com_start, self.com_lean, self.t_lean, t - self.t_lean_start)
+            return com, minimum_jerk(self.q[0], self.q[1], self.t_lean, t - self.t_lean_start)[0]
         com = minimum_jerk(self.com_lean, self.com_stand, self.t_rise, t - self.entered)
         return com, minimum_jerk(self.q[1], self.q[2], self.t_rise, t - self.entered)[0]
