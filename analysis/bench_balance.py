@@ -45,6 +45,23 @@ def floor_step(robot, plant, q, v, fids, substeps: int) -> None:
     plant.step(np.zeros(robot.nv - 6), substeps)
 
 
+def record_wrench_qps(ctrl, limit: int) -> list:
+    """Wrap ctrl's wrench QP so that its first `limit` problems are kept (for print_solver_times)."""
+    qps, solve = [], ctrl._wrenches
+
+    def recording(*qp):
+        if len(qps) < limit:
+            qps.append(qp)
+        return solve(*qp)
+
+    ctrl._wrenches = recording
+    return qps
+
+
+def machine() -> str:
+    return f"{platform.machine()}, {os.cpu_count()} cores, {platform.python_version()}"
+
+
 def print_solver_times(qps, reg: float) -> None:
     """One JSON line per solver: the median time of the recorded wrench QPs."""
     for solver in ("daqp", "proxqp", "quadprog", "osqp"):
@@ -73,15 +90,7 @@ def main(argv=None) -> None:
     ctrl = MomentumBalance(robot, FEET)
     ref = (robot.com(q0), np.zeros(3), np.zeros(3))
     fids = [robot.model.getFrameId(c.frame) for c in FEET]
-    qps, per_step, floor = [], [], []
-    solve = ctrl._wrenches
-
-    def recording(*qp):  # keep the wrench QPs of the first repeat for the per-solver timing
-        if len(qps) < args.steps:
-            qps.append(qp)
-        return solve(*qp)
-
-    ctrl._wrenches = recording
+    qps, per_step, floor = record_wrench_qps(ctrl, args.steps), [], []  # the first repeat's QPs
     for _ in range(args.repeats):  # interleaved, so both see the same machine load
         plant.set_state(q0, np.zeros(robot.nv))
         t0 = time.perf_counter()
@@ -95,11 +104,10 @@ def main(argv=None) -> None:
             q, v = plant.state()
             floor_step(robot, plant, q, v, fids, args.substeps)
         floor.append((time.perf_counter() - t0) / args.steps)
-    machine = f"{platform.machine()}, {os.cpu_count()} cores, {platform.python_version()}"
     us, fl = statistics.median(per_step) * 1e6, statistics.median(floor) * 1e6
     print(json.dumps({"robot": "icub_floating", "steps": args.steps, "substeps": args.substeps,
                       "per_step_us": round(us, 1), "floor_per_step_us": round(fl, 1), "ratio": round(us / fl, 2),
-                      "machine": machine}))
+                      "machine": machine()}))
     print_solver_times(qps, ctrl.reg)
 
 if __name__ == "__main__":

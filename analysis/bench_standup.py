@@ -14,8 +14,6 @@ from __future__ import annotations
 
 import argparse
 import json
-import os
-import platform
 import statistics
 import sys
 import time
@@ -24,7 +22,7 @@ from pathlib import Path
 import numpy as np
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
-from bench_balance import floor_step, print_solver_times  # noqa: E402
+from bench_balance import floor_step, machine, print_solver_times, record_wrench_qps  # noqa: E402
 
 
 def main(argv=None) -> None:
@@ -45,15 +43,7 @@ def main(argv=None) -> None:
     x = np.asarray(cfg.baseline, float)
     substeps = problem.rollout.substeps
     fids = [robot.model.getFrameId(f) for f in ctrl.active]
-    qps, per_step, floor = [], [], []
-    solve = ctrl._wrenches
-
-    def recording(*qp):  # the wrench QPs of the first repeat, for the per-solver timing
-        if len(qps) < problem.rollout.steps:
-            qps.append(qp)
-        return solve(*qp)
-
-    ctrl._wrenches = recording
+    qps, per_step, floor = record_wrench_qps(ctrl, problem.rollout.steps), [], []  # the first repeat's QPs
     status = ""
     for _ in range(args.repeats):  # interleaved, so both see the same machine load
         t0 = time.perf_counter()
@@ -69,10 +59,9 @@ def main(argv=None) -> None:
             floor_step(robot, plant, q, v, fids, substeps)
         floor.append((time.perf_counter() - t0) / steps)
     us, fl = statistics.median(per_step) * 1e6, statistics.median(floor) * 1e6
-    machine = f"{platform.machine()}, {os.cpu_count()} cores, {platform.python_version()}"
     print(json.dumps({"experiment": "icub_standup_handtuned", "steps": steps, "substeps": substeps, "status": status,
                       "t_switch_s": plan.t_switch, "per_step_us": round(us, 1), "floor_per_step_us": round(fl, 1),
-                      "ratio": round(us / fl, 2), "machine": machine}))
+                      "ratio": round(us / fl, 2), "machine": machine()}))
     print_solver_times(qps, ctrl.reg)
 
 if __name__ == "__main__":

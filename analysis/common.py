@@ -81,16 +81,11 @@ def finished_runs(root: Path):
         yield folder, cfg, best, pd.read_parquet(folder / "evaluations.parquet")
 
 
-_OLD_CONTROLLER_NAMES = {"RegularizedUF": "uf", "GHC": "ghc"}  # run folders written before the column
-
-
 def run_controller(cfg: dict, evaluations) -> str:
-    """The run's controller: the evaluations table's `controller` column, or, in run folders
-    written before it existed, the config's `_target_` class."""
-    if "controller" in evaluations.columns and len(evaluations) and evaluations["controller"].iloc[0]:
-        return str(evaluations["controller"].iloc[0])
-    target = str((cfg.get("controller") or {}).get("_target_", "?")).rsplit(".", 1)[-1]
-    return _OLD_CONTROLLER_NAMES.get(target, target.lower())
+    """The run's controller, as the run recorded it (wbopt.run.runner.recorded_controller)."""
+    from wbopt.run.runner import recorded_controller
+
+    return recorded_controller(cfg, evaluations)
 
 
 def fitness_floor(cfg: dict, best: dict) -> float:

@@ -195,8 +195,6 @@ def test_every_optimizer_yaml_is_its_registered_class_and_back():
 
 
 def test_a_taken_name_is_refused():
-    from wbopt.errors import ConfigError
-
     with pytest.raises(ConfigError) as err:
         REGISTRY.register("cca", CMAESDeathPenalty)
     assert str(err.value) == "optimizer.name='cca': already registered to wbopt.optim.cca.OnePlusOneCCA"

@@ -6,7 +6,6 @@ import pytest
 from tests.conftest import compose_config
 from wbopt.errors import ConfigError
 from wbopt.run.build import prepare
-from wbopt.tasks.base import update_kinematics
 
 
 def problem_of(*overrides):
@@ -27,8 +26,7 @@ def test_torques_solve_the_weighted_least_squares_of_the_tasks(experiment):
         v = rng.normal(0.0, 0.3, robot.nv)
         alpha = rng.uniform(0.0, 1.0, len(ctrl.priority_names))
         tau = ctrl.torque(q, v, 0.0, alpha)
-        update_kinematics(robot, q, v)
-        A, b, rows = ctrl.stack.fill(q, v, 0.0)
+        A, b, rows = ctrl.stacked(q, v, 0.0)
         w = np.concatenate([np.full(rows[i + 1] - rows[i], a) for i, a in enumerate(alpha)])
         k = ctrl.rest.kd
         lhs = np.vstack([np.sqrt(w)[:, None] * A, np.sqrt(ctrl.rest_weight) * np.eye(robot.nv)])

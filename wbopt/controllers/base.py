@@ -49,9 +49,13 @@ class Controller(ABC):
 
     def torque(self, q: np.ndarray, v: np.ndarray, t: float, alpha: np.ndarray) -> np.ndarray:
         """Joint torques (N m) at state (q, q̇) and time t (s) under priorities α."""
-        update_kinematics(self.robot, q, v)
-        A, b, rows = self.stack.fill(q, v, t)
+        A, b, rows = self.stacked(q, v, t)
         return self._torque(q, v, t, np.asarray(alpha, dtype=float), A, b, rows)
+
+    def stacked(self, q, v, t):
+        """Kinematics and dynamics terms updated for (q, q̇), then the tasks' stacked (A, b, rows)."""
+        update_kinematics(self.robot, q, v)
+        return self.stack.fill(q, v, t)
 
     @abstractmethod
     def _torque(self, q, v, t, alpha, A, b, rows) -> np.ndarray:

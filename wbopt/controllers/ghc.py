@@ -29,7 +29,6 @@ import qpsolvers
 from wbopt.controllers.base import Controller
 from wbopt.controllers.ghc_kernel import generalized_projectors, ghc_qp
 from wbopt.errors import ConfigError, NumericalFailure
-from wbopt.tasks.base import update_kinematics
 
 SOLVERS = ("daqp", "proxqp", "quadprog", "osqp")
 
@@ -89,8 +88,7 @@ class GHC(Controller):
 
     def problem(self, q: np.ndarray, v: np.ndarray, t: float, alpha) -> tuple[qpsolvers.Problem, np.ndarray]:
         """The QP at state (q, v) and the projectors P (k, n, n); kinematics updated here."""
-        update_kinematics(self.robot, q, v)
-        A, b, rows = self.stack.fill(q, v, t)
+        A, b, rows = self.stacked(q, v, t)
         return self._qp(v, alpha, A, b, rows)
 
     def _qp(self, v, alpha, A, b, rows) -> tuple[qpsolvers.Problem, np.ndarray]:

@@ -80,6 +80,10 @@ class RolloutProblem:
 
     start = None  # no problem-given start point: optimizer.x0 chooses one
 
+    def idle_start(self) -> np.ndarray:
+        """Parameters of the controller's idle profile (optimizer.x0=idle)."""
+        return self.parametrization.constant(self.controller.idle_priorities)
+
     def parameter_names(self) -> list[str]:
         return self.parametrization.parameter_names()
 

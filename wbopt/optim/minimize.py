@@ -8,7 +8,6 @@ import numpy as np
 import pandas as pd
 
 
-
 @dataclass
 class MinimizeResult:
     """Best feasible x (the least violating one if none was feasible) and the history."""

@@ -91,9 +91,10 @@ def start_point(cfg: DictConfig, problem: RolloutProblem, seed_rng: np.random.Ge
     if spec == "lower":
         return lo.copy()
     if spec == "idle":
-        if not hasattr(problem, "parametrization"):
+        idle_start = getattr(problem, "idle_start", None)
+        if idle_start is None:
             raise ConfigError("optimizer.x0", spec, "only controller experiments have idle priorities")
-        return problem.parametrization.constant(problem.controller.idle_priorities)
+        return idle_start()
     if spec == "center":
         return 0.5 * (lo + hi)
     if spec == "random":

@@ -35,11 +35,21 @@ def _evaluation_dict(ev, names) -> dict:
             "constraints": dict(zip(names, map(float, ev.g)))}
 
 
-def controller_name(cfg: DictConfig) -> str:
-    """The controller's config name (uf, ghc, ...), from its `_target_` class when not given."""
-    target = cfg.get("controller", {}).get("_target_", "") if cfg.get("problem") is None else ""
-    return {"RegularizedUF": "uf", "GHC": "ghc", "MomentumBalance": "momentum",
-            "PlacoDynamics": "placo"}.get(target.rsplit(".", 1)[-1], target.rsplit(".", 1)[-1].lower())
+_CLASS_NAMES = {"RegularizedUF": "uf", "GHC": "ghc", "MomentumBalance": "momentum", "PlacoDynamics": "placo"}
+
+
+def controller_name(cfg) -> str:
+    """The controller's name from its `_target_` class, when Hydra's config-group choice is not known."""
+    target = str((cfg.get("controller") or {}).get("_target_", "")).rsplit(".", 1)[-1]
+    return _CLASS_NAMES.get(target, target.lower())
+
+
+def recorded_controller(cfg, evaluations) -> str:
+    """A run's controller as it recorded it (the evaluations' `controller` column: Hydra's
+    choice); run folders written before the column: from the config's class."""
+    if "controller" in evaluations.columns and len(evaluations) and evaluations["controller"].iloc[0]:
+        return str(evaluations["controller"].iloc[0])
+    return controller_name(cfg)
 
 
 def run_job(cfg: DictConfig, out_dir: Path, controller: str | None = None) -> str:

@@ -37,7 +37,7 @@ from omegaconf import OmegaConf
 from wbopt.errors import ConfigError
 from wbopt.objectives.link_collision import DEFAULT_CAPSULE_RADIUS, LinkCollisionCheck
 from wbopt.run.build import build_experiment
-from wbopt.run.runner import controller_name
+from wbopt.run.runner import recorded_controller
 from wbopt.run.tables import atomic_write
 
 
@@ -79,7 +79,7 @@ def verify_run(folder: Path, cfg, tol: float = 0.0, geometry: GeometryChecks | N
     names = problem.constraint_names
     violated = [n for n, g in zip(names, ev.g) if g > tol]
     row = {"folder": str(folder), "experiment": cfg.experiment_name, "method": cfg.optimizer.name,
-           "controller": controller_name(cfg),
+           "controller": recorded_controller(cfg, pd.read_parquet(folder / "evaluations.parquet")),
            "seed": int(cfg.seed), "constraints": len(names), "violated": len(violated),
            "violated_names": ";".join(violated), "max_g": float(np.max(ev.g)) if len(ev.g) else 0.0,
            "reported_feasible": bool(best["feasible"]), "fitness": ev.fitness,
