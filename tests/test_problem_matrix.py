@@ -7,7 +7,8 @@ import pytest
 from wbopt.optim import REGISTRY, minimize
 from wbopt.optim.problems import PROBLEMS
 
-# relative error (f − f*)/|f*| allowed, seed 1; measured values are 3-100× smaller.
+# relative error (f − f*)/|f*| allowed, seed 1; measured values are 3-100× smaller. bootstrap_cca
+# from these feasible starts is cca after one bootstrap evaluation (the cca bound holds).
 TOL = {
     "tr2": {"cca": 1e-9, "cmaes": 1e-9, "cmaes_vc": 1e-4, "cmaes_ac": 1e-5, "oneplusone": 1e-9, "slsqp": 1e-6,
             "pycma_al": 1e-9},
@@ -17,6 +18,8 @@ TOL = {
     "schwefel240": {"cca": 1e-9, "cmaes": 5e-3, "cmaes_vc": 2e-2, "cmaes_ac": 5e-3, "oneplusone": 0.3,
                     "slsqp": 0.1, "pycma_al": 5e-3},
 }
+for tol in TOL.values():
+    tol["bootstrap_cca"] = tol["cca"]
 CASES = [(p, m) for p in TOL for m in REGISTRY.methods()]
 
 

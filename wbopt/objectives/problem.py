@@ -22,6 +22,8 @@ class Evaluation:
     status: str
     reason: str
     final_error: float  # m, distance of the fitness frame to its goal at the last step
+    terms: dict = field(default_factory=dict)  # named fitness terms, logged per evaluation (a `phi_bs`
+                                               # is the problem's own bootstrap fitness, optim.Stages)
 
     @property
     def max_violation(self) -> float:

@@ -77,6 +77,8 @@ class StandUpProblem:
         self.machine = dict(machine or {})
         self.w = np.asarray(weights, float)
         self.eps_max, self.u_max, self.b_max, self.fall_fitness = eps_max, u_max, b_max, fall_fitness
+        if not fall_fitness <= -1:
+            raise ConfigError("standup.fall_fitness", fall_fitness, "must be <= -1 (below every φ_co and φ_uc)")
         for key, value in (("support_margin", support_margin), ("standing_tolerance", standing_tolerance)):
             if not (np.isfinite(value) and value >= 0):
                 raise ConfigError(f"standup.{key}", value, "must be finite and >= 0 (m)")
@@ -116,14 +118,22 @@ class StandUpProblem:
                                    t_lean=t_lean, t_rise=t_rise, **self.machine)
         return self.rollout.run_plan(self.q0, plan)  # the plan travels with it (traj.plan)
 
-    def _terms(self, traj) -> np.ndarray:
-        """Eq. 4.3's three sums, each over its normalizer, capped at 1: CoM error to the standing
-        target p*_com (m·steps), effort Σ‖τ‖² (N²m²), backward CoM motion Σ max(0, −Δx) + max(0, −Δz) (m)."""
-        err = np.linalg.norm(traj.com - self.com_target, axis=1).sum()
-        effort = float(np.sum(traj.tau ** 2))
+    def terms(self, traj, g: np.ndarray, fell: bool) -> dict:
+        """Eq. 4.3's three sums (the CoM error to the standing target p*_com in m·steps) and the
+        bootstrap fitness φ_uc (§4.3): the fall penalty l̂ if the robot fell, else the summed
+        violation v = Σ_j max(0, g_j) squashed to −v/(1 + v) ∈ (−1, 0], so that a fall
+        (l̂ = fall_fitness ≤ −1) stays worse than any violation."""
+        v = float(np.sum(np.maximum(g, 0.0)))
         d = np.diff(traj.com[:, [0, 2]], axis=0)
-        back = float(np.sum(np.maximum(0.0, -d)))
-        return np.minimum(1.0, [err / self.eps_max, effort / self.u_max, back / self.b_max])
+        return {"com_error_sum_m": float(np.linalg.norm(traj.com - self.com_target, axis=1).sum()),
+                "effort_sum_n2m2": float(np.sum(traj.tau ** 2)),  # Σ‖τ‖²
+                "backward_sum_m": float(np.sum(np.maximum(0.0, -d))),  # Σ max(0, −Δx) + max(0, −Δz), Eq. 4.4
+                "phi_bs": self.fall_fitness if fell else -v / (1.0 + v)}
+
+    def _normalized(self, terms: dict) -> np.ndarray:
+        """Each sum over its normalizer (ε_max, u_max, b_max), capped at 1 (φ_co ∈ [−1, 0])."""
+        raw = [terms["com_error_sum_m"], terms["effort_sum_n2m2"], terms["backward_sum_m"]]
+        return np.minimum(1.0, np.divide(raw, [self.eps_max, self.u_max, self.b_max]))
 
     def assess(self, traj) -> Evaluation:
         r, qs = self.robot, traj.q[:, 7:]
@@ -135,8 +145,9 @@ class StandUpProblem:
         zmp = self.zmp_violation(traj)
         fell = 0.0 if traj.status == "ok" else 1.0
         g = np.r_[g, zmp, self.not_standing(traj), fell]
-        phi = self.fall_fitness if fell else float(-(self.w @ self._terms(traj)) / self.w.sum())
-        return Evaluation(phi, -phi, g, bool(np.all(g <= 0)), traj.status, traj.reason, self.final_error(traj))
+        terms = self.terms(traj, g, bool(fell)) if len(traj.t) else {"phi_bs": self.fall_fitness}
+        phi = self.fall_fitness if fell else float(-(self.w @ self._normalized(terms)) / self.w.sum())
+        return Evaluation(phi, -phi, g, bool(np.all(g <= 0)), traj.status, traj.reason, self.final_error(traj), terms)
 
     def zmp_violation(self, traj) -> float:
         """Largest distance (m) of the ZMP outside the support polygon after t_switch (< 0: the
@@ -165,7 +176,7 @@ class StandUpProblem:
         traj = self.simulate(x)
         plan = traj.plan
         ev = self.assess(traj)
-        terms = self._terms(traj) if len(traj.t) else np.full(3, np.nan)
+        terms = self._normalized(ev.terms) if len(traj.t) else np.full(3, np.nan)
         fields = {"t_switch_s": plan.t_switch, "states": [[t, s] for t, s in plan.log],
                   "t_standing_s": self.standing_time(traj), "duration_s": float(traj.t[-1]) if len(traj.t) else 0.0,
                   "fitness_terms": dict(zip(("com_error", "effort", "backward"), map(float, terms))),

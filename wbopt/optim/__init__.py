@@ -1,6 +1,7 @@
 """Ask/tell optimizers (pycma's contract) for constrained black boxes."""
 
 from wbopt.optim.base import OptimResult, Optimizer, derive_seed
+from wbopt.optim.bootstrap_cca import BootstrapCCA
 from wbopt.optim.cca import OnePlusOneCCA
 from wbopt.optim.cmaes_death import CMAESDeathPenalty
 from wbopt.optim.cmaes_penalty import CMAESAdaptivePenalty, CMAESVanillaPenalty
@@ -9,6 +10,7 @@ from wbopt.optim.pycma_al import PycmaAugmentedLagrangian
 from wbopt.optim.restarts import Restarts
 from wbopt.optim.slsqp import SLSQPBaseline
 from wbopt.optim.single_evaluation import SingleEvaluation
+from wbopt.optim.stages import Stage, Stages
 
 from wbopt.optim.registry import OptimizerEntry, OptimizerRegistry
 
@@ -26,8 +28,9 @@ REGISTRY.register("cmaes_ac", CMAESAdaptivePenalty, halfspace_tolerance=3e-3)
 REGISTRY.register("oneplusone", OnePlusOneCMA, halfspace_tolerance=2e-3)
 REGISTRY.register("slsqp", SLSQPBaseline, deterministic=True, halfspace_tolerance=1e-6)
 REGISTRY.register("pycma_al", PycmaAugmentedLagrangian, halfspace_tolerance=1e-6)
+REGISTRY.register("bootstrap_cca", BootstrapCCA, halfspace_tolerance=1e-6)
 REGISTRY.register("handtuned", SingleEvaluation, baseline=True, deterministic=True)
 
-__all__ = ["REGISTRY", "OptimizerEntry", "OptimizerRegistry", "CMAESAdaptivePenalty", "CMAESDeathPenalty", "CMAESVanillaPenalty", "MinimizeResult",
+__all__ = ["REGISTRY", "BootstrapCCA", "Stage", "Stages", "OptimizerEntry", "OptimizerRegistry", "CMAESAdaptivePenalty", "CMAESDeathPenalty", "CMAESVanillaPenalty", "MinimizeResult",
            "OnePlusOneCCA", "OnePlusOneCMA", "OptimResult", "Optimizer", "PycmaAugmentedLagrangian",
            "Restarts", "SLSQPBaseline", "SingleEvaluation", "derive_seed", "minimize"]

@@ -61,8 +61,10 @@ class Optimizer(ABC):
     def ask(self) -> np.ndarray:
         """Candidates to evaluate next, shape (k, n)."""
 
-    def tell(self, X, costs, G) -> None:
-        """Costs (k,) and constraint values (k, m) of the candidates from the last ask()."""
+    def tell(self, X, costs, G, terms=None) -> None:
+        """Costs (k,) and constraint values (k, m) of the candidates from the last ask();
+        `terms`: the evaluations' named fitness terms (k dicts), for methods that use them."""
+        self.last_terms = terms
         X, costs = np.atleast_2d(np.asarray(X, float)), np.asarray(costs, float).reshape(-1)
         if len(costs) == 0:  # nothing was asked (a method that has finished)
             return
@@ -86,6 +88,11 @@ class Optimizer(ABC):
     @property
     def restart(self) -> int:
         """Index of the restart that asked the latest candidates (0 without restarts)."""
+        return 0
+
+    @property
+    def stage(self) -> int:
+        """Index of the stage that asked the latest candidates (0 for single-stage methods)."""
         return 0
 
     @property

@@ -74,7 +74,15 @@ class Restarts(Optimizer):
         return X[: self.budget - self.evaluations]  # never past the run's budget
 
     def _tell(self, X, costs, G) -> None:
-        self.inner.tell(X, costs, G)
+        self.inner.tell(X, costs, G, self.last_terms)
+
+    @property
+    def stage(self) -> int:
+        return self.inner.stage
+
+    def stage_results(self) -> list:
+        """The current restart's stages (empty for single-stage methods)."""
+        return self.inner.stage_results() if hasattr(self.inner, "stage_results") else []
 
     @property
     def incumbent_violation(self) -> float:

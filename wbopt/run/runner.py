@@ -32,7 +32,7 @@ def config_digest(cfg: DictConfig) -> str:
 def _evaluation_dict(ev, names) -> dict:
     return {"fitness": ev.fitness, "feasible": ev.feasible, "max_violation": ev.max_violation,
             "status": ev.status, "reason": ev.reason, "final_error_m": ev.final_error,
-            "constraints": dict(zip(names, map(float, ev.g)))}
+            "constraints": dict(zip(names, map(float, ev.g))), **({"terms": dict(ev.terms)} if ev.terms else {})}
 
 
 _CLASS_NAMES = {"RegularizedUF": "uf", "GHC": "ghc", "MomentumBalance": "momentum", "PlacoDynamics": "placo"}
@@ -132,8 +132,8 @@ def _optimize(opt, problem, rows: list, ident: dict, checkpoint=None, progress=N
     best = -np.inf
     while not opt.stop():
         X = np.atleast_2d(opt.ask())
-        restart = opt.restart  # of the restart that asked this batch
-        costs, G = [], []
+        restart, stage = opt.restart, opt.stage  # of the restart and stage that asked this batch
+        costs, G, terms = [], [], []
         for x in X:
             t0 = time.perf_counter()
             ev = problem.evaluate(x)
@@ -144,14 +144,15 @@ def _optimize(opt, problem, rows: list, ident: dict, checkpoint=None, progress=N
                          "max_violation": ev.max_violation, "feasible": ev.feasible,
                          "best_fitness": best if np.isfinite(best) else np.nan, "wall_time_s": wall,
                          "rollout_status": ev.status, "reason": ev.reason, "final_error_m": ev.final_error,
-                         "restart": restart})
+                         "restart": restart, "stage": stage, **ev.terms})
             costs.append(ev.cost)
             G.append(ev.g)
+            terms.append(ev.terms)
             if progress is not None:
                 progress(1)
             if checkpoint is not None and len(rows) % CHECKPOINT_EVERY == 0:
                 checkpoint(rows)
-        opt.tell(X, np.asarray(costs), np.asarray(G))
+        opt.tell(X, np.asarray(costs), np.asarray(G), terms)
         for row in rows[len(rows) - len(X):]:  # the method's own current solution after this batch
             row["incumbent_violation"] = opt.incumbent_violation
 
@@ -160,19 +161,29 @@ def _ordered(df: pd.DataFrame) -> pd.DataFrame:
     return df[EVALUATION_COLUMNS + [c for c in df.columns if c not in EVALUATION_COLUMNS]]
 
 
+def _write_best(out_dir: Path, problem, res, suffix: str):
+    """best{suffix}.json, constraints{suffix}.csv and the record's tables for one result, re-simulated."""
+    record = problem.record(res.x)  # re-evaluated (re-simulated): the tables do not just trust the log
+    best = {"parameters": res.x.tolist(), "parameter_names": problem.parameter_names(),
+            "optimizer_found_feasible": res.feasible, **_evaluation_dict(record.evaluation, problem.constraint_names),
+            **record.fields}
+    write_json(out_dir / f"best{suffix}.json", best)
+    cons = pd.DataFrame({"name": list(best["constraints"]), "value": list(best["constraints"].values())})
+    write_table(cons, out_dir / f"constraints{suffix}", formats=("csv",))
+    for name, (table, formats) in record.tables.items():
+        write_table(table, out_dir / f"{name}{suffix}", formats=formats)
+    return best, record
+
+
 def _write_results(cfg, out_dir: Path, problem, opt, rows: list) -> None:
     df = _ordered(pd.DataFrame(rows))
     write_table(df, out_dir / "evaluations")
     names = problem.constraint_names
     res = opt.result  # best feasible, or the least violating if none was feasible
-    record = problem.record(res.x)  # re-evaluated (re-simulated): the tables do not just trust the log
-    best = {"parameters": res.x.tolist(), "parameter_names": problem.parameter_names(),
-            "optimizer_found_feasible": res.feasible, **_evaluation_dict(record.evaluation, names), **record.fields}
-    write_json(out_dir / "best.json", best)
-    cons = pd.DataFrame({"name": list(best["constraints"]), "value": list(best["constraints"].values())})
-    write_table(cons, out_dir / "constraints", formats=("csv",))
-    for name, (table, formats) in record.tables.items():
-        write_table(table, out_dir / name, formats=formats)
+    best, record = _write_best(out_dir, problem, res, "")
+    stages = opt.stage_results() if hasattr(opt, "stage_results") else []
+    for i, earlier in enumerate(stages[:-1]):  # each earlier stage's result (thesis Table 4.2: the bootstrap's)
+        _write_best(out_dir, problem, earlier, f"_stage{i}")
     baseline = None
     if cfg.get("baseline") is not None:
         x_base = baseline_params(cfg, problem)
