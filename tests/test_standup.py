@@ -116,7 +116,7 @@ def test_a_fall_is_recorded_with_its_reason(problem):
     finally:
         problem.machine = {}
     assert ev.status == "fell" and ("below its start" in ev.reason or "lost contact" in ev.reason)
-    assert ev.fitness == -1.0 and not ev.feasible and ev.g[-1] == 1.0
+    assert ev.fitness == -1.0 and not ev.feasible and ev.g[-1] == 1.0 and ev.terms["phi_bs"] == -1.0  # φ_uc = l̂
 
 
 def test_minimum_jerk_is_rest_to_rest():
@@ -218,3 +218,23 @@ def test_a_com_trajectory_stands_up_in_4_5_s():
     with pytest.raises(ConfigError) as err:
         prepare(compose_config(["experiment=icub_standup", "standup.plan=spline"]))
     assert str(err.value) == "standup.plan='spline': expected one of ['machine', 'com_rbf']"
+
+
+def test_the_fitness_terms_are_eq_4_3s_sums_and_phi_uc_squashes_the_violation(problem, handtuned):
+    """Each logged term recomputed from the trajectory; φ_uc = −v/(1+v) for the summed violation v
+    (the hand-tuned run violates three joint limits); icub_standup's φ_co
+    normalizers are this run's sums (CoM error, effort) and its backward sum / 0.186 (Table 4.2)."""
+    traj, _, ev, _ = handtuned
+    err = np.linalg.norm(traj.com - problem.com_target, axis=1).sum()
+    back = np.maximum(0.0, -np.diff(traj.com[:, [0, 2]], axis=0)).sum()
+    v = np.maximum(ev.g, 0.0).sum()
+    assert ev.terms == pytest.approx({"com_error_sum_m": err, "effort_sum_n2m2": float((traj.tau ** 2).sum()),
+                                      "backward_sum_m": back, "phi_bs": -v / (1 + v)}, rel=1e-12)
+    assert 0 < v < 0.1
+    norm = compose_config(["experiment=icub_standup"]).standup
+    assert ev.terms["com_error_sum_m"] / norm.eps_max == pytest.approx(1.0, abs=2e-3)
+    assert ev.terms["effort_sum_n2m2"] / norm.u_max == pytest.approx(1.0, abs=2e-3)
+    assert ev.terms["backward_sum_m"] / norm.b_max == pytest.approx(0.186, abs=2e-3)
+    with pytest.raises(ConfigError) as err:
+        prepare(compose_config(["experiment=icub_standup_handtuned", "standup.fall_fitness=-0.5"]))
+    assert str(err.value) == "standup.fall_fitness=-0.5: must be <= -1 (below every φ_co and φ_uc)"
