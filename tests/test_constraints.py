@@ -4,7 +4,8 @@ import numpy as np
 import pytest
 
 from wbopt.errors import ConfigError
-from wbopt.objectives import ConstraintSet, JointPositionLimits, ObstacleDistance, ReachingFitness, TorqueLimits
+from wbopt.objectives import (ConstraintSet, GoalReached, JointPositionLimits, ObstacleDistance, ReachingFitness,
+                              TorqueLimits)
 from wbopt.sim import Box, Trajectory
 
 
@@ -81,3 +82,19 @@ def test_an_empty_rollout_is_infeasible_without_crashing(jaco):
     assert g[-1] == 1.0 and np.all(g[:-1] == 0.0)
     fit = ReachingFitness(jaco, "j2s6s200_end_effector", [0, 0, 1], eps_max=10.0, u_max=100.0)
     assert fit.value(empty, empty.points) == -1.0
+
+
+def test_goal_reached_is_the_last_steps_distance_minus_the_tolerance(jaco):
+    frame = "j2s6s200_end_effector"
+    goal = GoalReached(jaco, frame, [0.1, 0.2, 0.3], tolerance=0.02)
+    assert goal.names == [f"{frame}_goal_missed"] and goal.points[0].frame == frame
+    points = np.array([[[0.1, 0.2, 0.3]], [[0.1, 0.2, 0.35]]])  # on the goal at t0, 5 cm off at T
+    np.testing.assert_allclose(goal.values(None, points), [0.03])
+    np.testing.assert_allclose(goal.values(None, points[::-1]), [-0.02])
+    assert goal.values(None, points[:0]).tolist() == [0.0]  # nothing simulated: rollout_diverged says so
+    with pytest.raises(ConfigError) as err:
+        GoalReached(jaco, frame, [0.1, 0.2], tolerance=0.02)
+    assert str(err.value) == "constraints.goal_reached.goal=[0.1, 0.2]: expected 3 finite values (m)"
+    with pytest.raises(ConfigError) as err:
+        GoalReached(jaco, frame, [0.1, 0.2, 0.3], tolerance=-1)
+    assert str(err.value) == "constraints.goal_reached.tolerance=-1: must be finite and >= 0 (m)"

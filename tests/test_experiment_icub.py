@@ -23,8 +23,10 @@ def built(*overrides):
     return prepare(compose_config(list(overrides)))
 
 
-@pytest.mark.parametrize("experiment, params, constraints", [("icub_one_hand", 15, 75), ("icub_two_hands", 25, 81)])
-def test_sizes_and_the_posture_alone_holds_the_start(experiment, params, constraints):
+@pytest.mark.parametrize("experiment, params, constraints, missed",
+                         [("icub_one_hand", 15, 76, ["r_hand_goal_missed"]), ("icub_two_hands", 25, 81, [])])
+def test_sizes_and_the_posture_alone_holds_the_start(experiment, params, constraints, missed):
+    """Holding the start violates nothing but, where the preset has it, the goal constraint."""
     exp, _ = built(f"experiment={experiment}", "sim.duration=1.0")
     p = exp.problem
     assert exp.robot.nv == 17 and p.dimension == params
@@ -32,7 +34,8 @@ def test_sizes_and_the_posture_alone_holds_the_start(experiment, params, constra
     posture_only = np.r_[np.zeros(params - 5), np.full(5, 12.0)]  # the posture task is the last
     traj = p.simulate(posture_only)  # it holds q* = q0
     np.testing.assert_allclose(traj.q, np.broadcast_to(p.rollout.q0, traj.q.shape), atol=1e-9)
-    assert p.evaluate(posture_only).feasible
+    ev = p.evaluate(posture_only)
+    assert [n for n, v in zip(p.constraint_names, ev.g) if v > 0] == missed
 
 
 def test_the_goals_lie_behind_the_wall_and_the_elbows_beyond_its_edges():
@@ -65,7 +68,8 @@ def test_two_hand_fitness_is_eq_4_2(jaco):
 
 def test_cca_reaches_feasibility_from_a_random_start():
     """The feasible-start phase: from a random (infeasible) point the incumbent's violation goes to 0."""
-    exp, opt = built("experiment=icub_one_hand", "optimizer=cca", "optimizer.x0=random", "optimizer.restarts=1",
+    exp, opt = built("experiment=icub_one_hand", "~constraints.goal_reached", "optimizer=cca", "optimizer.x0=random",
+                     "optimizer.restarts=1",
                      "seed=2", "sim.duration=2.0", "budget=150")
     p = exp.problem
     assert not p.evaluate(opt.x0).feasible

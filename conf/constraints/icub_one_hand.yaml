@@ -1,5 +1,5 @@
-# 17 × 2 joint + 17 × 2 torque limits + 3 distances >= 3 cm + 4 forearm distances >= 3.5 cm = 75
-# (+ rollout_diverged).
+# 17 × 2 joint + 17 × 2 torque limits + 3 distances >= 3 cm + 4 forearm distances >= 3.5 cm = 75,
+# + the hand at its goal at T (goal_reached) + rollout_diverged.
 joint_limits:
   _target_: wbopt.objectives.JointPositionLimits
   margin_deg: 0.0
@@ -23,3 +23,12 @@ wall_forearm:
     - {frame: r_forearm, offset: [0.0, -0.0458, 0.0]}
     - {frame: r_forearm, offset: [0.0, -0.0915, 0.0]}
     - {frame: r_wrist_1}
+# The global task as a constraint (wbopt's, not the thesis'): the hand ends within 2 cm of its goal.
+# Eq. 4.1 sums the error over the 20 s and does not ask where the hand ends; with this constraint cca
+# keeps only motions that finish the task, and its infeasible-start phase (Σ max(0, g)) pulls the
+# hand to the goal. The thesis' problem: ~constraints.goal_reached (README: measured both ways).
+goal_reached:
+  _target_: wbopt.objectives.GoalReached
+  frame: ${tasks.r_hand.frame}
+  goal: ${tasks.r_hand.goal}
+  tolerance: 0.02   # m (the acceptance's 3 cm, with a margin)

@@ -1,12 +1,12 @@
 """Fitness and named constraints g_j ≤ 0 of a rollout, and the black-box problem they make."""
 
 from wbopt.objectives.constraints import (Constraint, ConstraintSet, JointPositionLimits, JointVelocityLimits,
-                                          ObstacleDistance, TorqueLimits)
+                                          GoalReached, ObstacleDistance, TorqueLimits)
 from wbopt.objectives.fitness import MultiReachingFitness, ReachingFitness
 from wbopt.objectives.link_collision import LinkCollisionCheck, LinkCollisionResult
 from wbopt.objectives.problem import BestRecord, BlackBox, Evaluation, RolloutProblem
 from wbopt.objectives.standup_problem import StandUpProblem
 
 __all__ = ["BestRecord", "BlackBox", "Constraint", "ConstraintSet", "Evaluation", "JointPositionLimits",
-           "JointVelocityLimits", "LinkCollisionCheck", "LinkCollisionResult", "MultiReachingFitness", "ObstacleDistance", "ReachingFitness", "RolloutProblem", "StandUpProblem",
+           "GoalReached", "JointVelocityLimits", "LinkCollisionCheck", "LinkCollisionResult", "MultiReachingFitness", "ObstacleDistance", "ReachingFitness", "RolloutProblem", "StandUpProblem",
            "TorqueLimits"]

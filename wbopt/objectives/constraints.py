@@ -103,6 +103,29 @@ class ObstacleDistance(Constraint):
         return self.d_min - np.min(self.obstacle.signed_distance(points), axis=0)
 
 
+class GoalReached(Constraint):
+    """The global task as a constraint: ‖p_T − p*‖ − tolerance (m) for a frame's point at the
+    last control step. Not in the thesis (its fitness sums the error over time and does not ask
+    where the hand ends); with it a safe optimizer keeps only motions that end at the goal, and
+    cca's infeasible-start phase, which minimizes Σ max(0, g), pulls the hand towards it."""
+
+    def __init__(self, robot, frame: str, goal, tolerance: float = 0.02, name: str | None = None):
+        robot.frame_id(frame, key="constraints.goal_reached.frame")
+        self.goal = np.asarray(goal, dtype=float).reshape(-1)
+        if self.goal.shape != (3,) or not np.all(np.isfinite(self.goal)):
+            raise ConfigError("constraints.goal_reached.goal", np.atleast_1d(goal).tolist(), "expected 3 finite values (m)")
+        if not (np.isfinite(tolerance) and tolerance >= 0):
+            raise ConfigError("constraints.goal_reached.tolerance", tolerance, "must be finite and >= 0 (m)")
+        self.tolerance = float(tolerance)
+        self.points = [WatchPoint(frame)]
+        self.names = [name or f"{frame}_goal_missed"]
+
+    def values(self, traj, points: np.ndarray) -> np.ndarray:
+        if len(points) == 0:
+            return np.zeros(1)
+        return np.array([np.linalg.norm(points[-1, 0] - self.goal) - self.tolerance])
+
+
 class ConstraintSet:
     """Concatenates constraint groups into one named vector g (g ≤ 0 is feasible)."""
 
