@@ -84,12 +84,15 @@ def test_cca_reaches_feasibility_from_a_random_start():
 
 
 def test_safety_study_end_to_end(tmp_path):
+    """The thesis' safety study (one hand without the goal constraint, which holding the start violates)."""
     out = tmp_path / "icub"
-    args = ["-m", "experiment=icub_one_hand,icub_two_hands", "optimizer=cca,cmaes_vc", "seed=1,2",
-            "optimizer.x0=lower", "optimizer.restarts=1",  # all priorities 0: a feasible start (gravity compensation)
-            f"budget={BUDGET}", f"sim.duration={DURATION}", f"hydra.sweep.dir={out}"]
-    res = subprocess.run([sys.executable, "-m", "wbopt.run.app", *args], capture_output=True, text=True, timeout=900)
-    assert res.returncode == 0, res.stderr[-3000:]
+    common = ["optimizer=cca,cmaes_vc", "seed=1,2", "optimizer.x0=lower", "optimizer.restarts=1",
+              # all priorities 0: a feasible start (gravity compensation)
+              f"budget={BUDGET}", f"sim.duration={DURATION}"]
+    for experiment in (["experiment=icub_one_hand", "~constraints.goal_reached"], ["experiment=icub_two_hands"]):
+        args = ["-m", *experiment, *common, f"hydra.sweep.dir={out / experiment[0][11:]}"]
+        res = subprocess.run([sys.executable, "-m", "wbopt.run.app", *args], capture_output=True, text=True, timeout=900)
+        assert res.returncode == 0, res.stderr[-3000:]
     res = subprocess.run([sys.executable, "-m", "wbopt.run.verify", str(out)], capture_output=True, text=True,
                          timeout=600)
     assert res.returncode == 0, res.stderr
