@@ -8,6 +8,9 @@
 # Three independent starts of 300 rollouts each (900 in all), the best kept, reach more often
 # and score better than one of 300 (10 seeds: 50 % vs 40 % within 3 cm, median φ −0.168 vs
 # −0.245); three of 100 reach less (20 %): the feasibility phase alone takes 7-105 rollouts.
+# With the goal constraint (constraints/icub_one_hand.yaml, the default) every run ends within
+# 2 cm (20 seeds: 1-13 mm, median φ −0.1615); a start needs 27-288 rollouts to its first
+# feasible point, so three of 300 stay.
 defaults:
   - override /robot: icub_upper
   - override /scene: icub_wall
