@@ -3,7 +3,10 @@ from x0 until nothing is violated (φ_bs = 0) or its share of the budget is spen
 (1+1)-CMA-ES with CCA on the problem's φ from the bootstrap's best, both with exploration σ0.
 
 The thesis ran both stages for their whole 500 rollouts; at φ_bs = 0 the bootstrap has reached
-its optimum (its best point can no longer change), so here its unspent rollouts go to CCA.
+its optimum (its best point can no longer change), so here its unspent rollouts go to CCA. A
+bootstrap that stalls short of φ_bs = 0 (σ below `bootstrap_restart_sigma`, 1 % of its start)
+starts again from a uniform point of the box (not in the thesis; measured: one stand-up seed of
+10 stalled 0.0014 rad past the torso-pitch limit with σ at 7e-5, the others kept σ ≥ 0.027).
 """
 
 from __future__ import annotations
@@ -19,10 +22,11 @@ from wbopt.optim.stages import Stage, Stages
 class BootstrapCCA(Stages):
     """Two stages: `bootstrap_fraction` of the budget for the bootstrap, the rest for CCA."""
 
-    def __init__(self, dimension, x0, sigma0, bounds, seed, budget, bootstrap_fraction: float = 0.5):
+    def __init__(self, dimension, x0, sigma0, bounds, seed, budget, bootstrap_fraction: float = 0.5,
+                 bootstrap_restart_sigma: float | None = 1e-3):
         if not (isinstance(bootstrap_fraction, (int, float)) and 0 < bootstrap_fraction < 1):
             raise ConfigError("optimizer.make.bootstrap_fraction", bootstrap_fraction, "must be in (0, 1)")
         stages = [Stage(partial(OnePlusOneCMA, sigma0=sigma0), bootstrap_fraction, fitness="phi_bs",
-                        constrained=False, stop_fitness=0.0),
+                        constrained=False, stop_fitness=0.0, restart_below_sigma=bootstrap_restart_sigma),
                   Stage(partial(OnePlusOneCCA, sigma0=sigma0), 1.0 - bootstrap_fraction)]
         super().__init__(dimension, x0, bounds, seed, budget, stages)

@@ -6,7 +6,10 @@ bootstrap fitness — the problem's own where its evaluations carry a `phi_bs` t
 φ_uc with its fall penalty), otherwise −Σ_j max(0, g_j) (thesis §3.7.4.2's φ_bs while violated).
 An unconstrained stage (`constrained: false`) hides g from its optimizer. A stage ends when
 its budget is spent or, with `stop_fitness`, as soon as a candidate reaches that fitness (φ_bs = 0:
-nothing violated, the bootstrap's optimum); its unspent evaluations go to the next stage.
+nothing violated, the bootstrap's optimum); its unspent evaluations go to the next stage. With
+`restart_below_sigma`, a stage whose optimizer's step size σ (a fraction of the box width) falls
+below it before reaching `stop_fitness` — stalled — starts again from a uniform point of the box
+with the stage's remaining budget; the stage's result is the best of its starts.
 
 `result` is the latest stage's, with feasibility judged by the true g even when that stage
 did not see it; `stage_results()` gives every started stage's, for the tables.
@@ -34,12 +37,15 @@ class Stage:
     fitness: str = "phi"
     constrained: bool = True
     stop_fitness: float | None = None
+    restart_below_sigma: float | None = None
 
     def check(self, key: str) -> None:
         if self.fitness not in FITNESSES:
             raise ConfigError(f"{key}.fitness", self.fitness, f"expected one of {list(FITNESSES)}")
         if not (np.isfinite(self.fraction) and 0 < self.fraction <= 1):
             raise ConfigError(f"{key}.fraction", self.fraction, "must be in (0, 1] (share of the budget)")
+        if self.restart_below_sigma is not None and not self.restart_below_sigma > 0:
+            raise ConfigError(f"{key}.restart_below_sigma", self.restart_below_sigma, "must be > 0 (fraction of the box width) or null")
 
 
 def bootstrap_costs(costs, G, terms) -> np.ndarray:
@@ -64,7 +70,7 @@ class Stages(Optimizer):
         shares = np.array([s.fraction for s in self.stages])
         self.shares = shares / shares.sum()
         self.index, self.spent_before = -1, 0  # evaluations of the finished stages
-        self.started: list[Optimizer] = []
+        self.started: list[list[Optimizer]] = []  # per stage, its starts (more than one after a stall)
         self._g: dict[bytes, np.ndarray] = {}  # true g of every evaluated x (result's feasibility)
         self._stopped = False
         self._next(self.x0)
@@ -81,10 +87,16 @@ class Stages(Optimizer):
     def _next(self, x0) -> None:
         self.index += 1
         self._stopped = False
-        stage = self.stages[self.index]
-        self.inner = stage.make(dimension=self.n, x0=x0, bounds=(self.lower, self.upper),
-                                seed=derive_seed(self.seed, f"stage{self.index}"), budget=self._stage_budget())
-        self.started.append(self.inner)
+        self.stage_budget = self._stage_budget()
+        self.started.append([])
+        self._start(x0, self.stage_budget)
+
+    def _start(self, x0, budget: int) -> None:
+        k = len(self.started[self.index])
+        self.inner = self.stages[self.index].make(dimension=self.n, x0=x0, bounds=(self.lower, self.upper),
+                                                  seed=derive_seed(self.seed, f"stage{self.index}" + (f"start{k}" if k else "")),
+                                                  budget=budget)
+        self.started[self.index].append(self.inner)
 
     @property
     def stage(self) -> int:
@@ -118,12 +130,17 @@ class Stages(Optimizer):
         self.inner.tell(X, values, shown, terms)
         if stage.stop_fitness is not None and np.any(-values[np.all(shown <= 0, axis=1)] >= stage.stop_fitness):
             self._stopped = True
+        left = self.stage_budget - (self.evaluations - self.spent_before)
+        if (stage.restart_below_sigma is not None and not self._stopped and left > 0
+                and getattr(self.inner, "sigma", np.inf) < stage.restart_below_sigma):
+            self._start(self.rng.uniform(self.lower, self.upper), left)  # stalled: a new start
 
     def _tell(self, X, costs, G) -> None:  # tell() is overridden whole
         raise NotImplementedError
 
     def _stage_result(self, i: int) -> OptimResult:
-        r = self.started[i].result
+        results = [o.result for o in self.started[i] if o.result.x is not None] or [self.started[i][0].result]
+        r = min(results, key=lambda r: (not r.feasible, r.cost if r.feasible else float(np.max(r.g, initial=0.0))))
         if r.x is None:
             return r
         g = self._g.get(r.x.tobytes(), r.g)
