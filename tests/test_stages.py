@@ -106,9 +106,38 @@ def test_bad_stage_settings_are_config_errors():
               "optimizer.make.stages[0].fitness='phi_uc': expected one of ['phi', 'phi_bs']"),
              (lambda: Stages(2, [0, 0], (lo, hi), 1, 10, [Stage(OnePlusOneCMA, 0.0)]),
               "optimizer.make.stages[0].fraction=0.0: must be in (0, 1] (share of the budget)"),
+             (lambda: Stages(2, [0, 0], (lo, hi), 1, 10, [Stage(OnePlusOneCMA, 0.5, restart_below_sigma=0.0)]),
+              "optimizer.make.stages[0].restart_below_sigma=0.0: must be > 0 (fraction of the box width) or null"),
              (lambda: BootstrapCCA(2, [0, 0], 0.1, (lo, hi), 1, 10, bootstrap_fraction=1.0),
               "optimizer.make.bootstrap_fraction=1.0: must be in (0, 1)")]
     for build, text in cases:
         with pytest.raises(ConfigError) as err:
             build()
         assert str(err.value) == text
+
+
+def test_a_stalled_stage_starts_again_from_a_random_point_and_keeps_its_best_start():
+    """g = 0.5 + ‖x − c‖² is never met: the (1+1)-CMA-ES converges on c, its σ collapses, and the
+    stage restarts from uniform points within its budget; every start's best is 0.5 + small, the
+    stage's result the best of them; the same seed gives the same starts."""
+    lo, hi = np.full(2, -1.0), np.full(2, 1.0)
+    c = np.array([0.3, -0.2])
+
+    def fun(x):
+        return 0.0, np.array([0.5 + float((x - c) @ (x - c))])
+
+    def run():
+        stage = Stage(partial(OnePlusOneCMA, sigma0=0.2), 1.0, fitness="phi_bs", constrained=False,
+                      stop_fitness=0.0, restart_below_sigma=1e-3)
+        opt = Stages(2, [-0.9, 0.9], (lo, hi), 4, 600, [stage])
+        drive(opt, fun)
+        return opt
+
+    opt = run()
+    starts = opt.started[0]
+    assert len(starts) >= 2 and sum(s.evaluations for s in starts) == 600
+    assert all(s.sigma < 1e-3 for s in starts[:-1])  # each earlier start ended stalled
+    best = min(s.result.cost for s in starts)
+    res = opt.result
+    assert not res.feasible and res.g[0] == pytest.approx(best) and 0.5 <= best < 0.5 + 1e-6
+    assert [s.x0.tolist() for s in run().started[0]] == [s.x0.tolist() for s in starts]
