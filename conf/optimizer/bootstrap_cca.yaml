@@ -8,4 +8,4 @@ make:
   _partial_: true
   sigma0: 0.1               # exploration rate of both stages: fraction of the box width
   bootstrap_fraction: 0.5   # share of the budget for the bootstrap (thesis: 500 + 500); unspent → CCA
-  bootstrap_restart_sigma: 0.001  # a bootstrap whose σ falls below this (stalled) restarts from a random point; null: never
+  bootstrap_restart_sigma: 0.01   # a bootstrap whose σ falls below this (stalled) restarts from a random point; null: never
