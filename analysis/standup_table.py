@@ -100,15 +100,12 @@ def markdown(summary: pd.DataFrame, runs: pd.DataFrame) -> str:
 
 
 def _panels(axes, traj: pd.DataFrame, limits: pd.DataFrame, best: dict, title: str) -> None:
+    from wbopt.run.plots import com_path_panel, torque_panel, zmp_panel
+
     t, t_switch = traj["t"], best.get("t_switch_s")
-    lim = limits.set_index("joint")
-    ax = axes[0]
-    for j in lim.index:
-        ax.plot(t, traj[f"tau_{j}"] / lim.loc[j, "effort_nm"], lw=0.7)
-    ax.axhline(1, color="k", ls="--", lw=0.8)
-    ax.axhline(-1, color="k", ls="--", lw=0.8)
-    ax.set(title=f"{title}\nA: torques", xlabel="time (s)", ylabel="τ / τ_max (limits ±1)")
+    torque_panel(axes[0], traj, limits, title=f"{title}\nA: torques (limits ±1)")
     ax = axes[1]
+    lim = limits.set_index("joint")
     for j in lim.index:
         lo, hi = sorted((lim.loc[j, "lower_deg"], lim.loc[j, "upper_deg"]))
         ax.plot(t, (traj[f"q_{j}_deg"] - lo) / (hi - lo), lw=0.7)
@@ -118,20 +115,8 @@ def _panels(axes, traj: pd.DataFrame, limits: pd.DataFrame, best: dict, title: s
     for a in axes[:2]:
         if t_switch is not None:
             a.axvline(t_switch, color="0.5", ls=":", lw=1)
-    ax = axes[2]
-    ax.plot(traj["com_x_m"], traj["com_z_m"], label="CoM")
-    ax.plot(traj["com_ref_x_m"], traj["com_ref_z_m"], "--", label="reference")
-    ax.set(title="C: CoM, sagittal plane", xlabel="x (m)", ylabel="z (m)")
-    ax.legend(fontsize=7)
-    ax = axes[3]
-    x0, x1, y0, y1 = best["support_polygon_m"]
-    import matplotlib.pyplot as plt
-
-    ax.add_patch(plt.Rectangle((x0, y0), x1 - x0, y1 - y0, fill=False, color="k", label="support polygon"))
-    after = t >= t_switch if t_switch is not None else t < 0
-    ax.plot(traj["zmp_x_m"][after], traj["zmp_y_m"][after], lw=0.8, label="ZMP after t_switch")
-    ax.set(title="D: ZMP", xlabel="x (m)", ylabel="y (m)", aspect="equal")
-    ax.legend(fontsize=7)
+    com_path_panel(axes[2], traj, title="C: CoM, sagittal plane")
+    zmp_panel(axes[3], traj, best, title="D: ZMP")
 
 
 def figure(hand, runs: pd.DataFrame, path: Path) -> None:

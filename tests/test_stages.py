@@ -84,8 +84,8 @@ def test_the_result_of_an_unconstrained_stage_is_judged_by_the_true_constraints(
 
 def test_bootstrap_costs_are_the_terms_or_the_summed_violation():
     G = np.array([[0.5, -1.0, 2.0], [-1.0, -2.0, 0.0]])
-    assert bootstrap_costs([0.0, 0.0], G, None).tolist() == [2.5, 0.0]
-    assert bootstrap_costs([0.0, 0.0], G, [{"phi_bs": -0.25}, {}]).tolist() == [0.25, 0.0]
+    assert bootstrap_costs(G, None).tolist() == [2.5, 0.0]
+    assert bootstrap_costs(G, [{"phi_bs": -0.25}, {}]).tolist() == [0.25, 0.0]
 
 
 def test_budgets_split_by_fraction_and_unspent_evaluations_move_on():

@@ -48,7 +48,7 @@ class Stage:
             raise ConfigError(f"{key}.restart_below_sigma", self.restart_below_sigma, "must be > 0 (fraction of the box width) or null")
 
 
-def bootstrap_costs(costs, G, terms) -> np.ndarray:
+def bootstrap_costs(G, terms) -> np.ndarray:
     """−φ_bs per candidate: the problem's `phi_bs` term where given, else Σ_j max(0, g_j)."""
     out = np.sum(np.maximum(np.asarray(G, float), 0.0), axis=1)
     for i, t in enumerate(terms or ()):
@@ -125,7 +125,7 @@ class Stages(Optimizer):
         for x, g in zip(X, G):
             self._g[x.tobytes()] = g.copy()
         stage = self.stages[self.index]
-        values = costs if stage.fitness == "phi" else bootstrap_costs(costs, G, terms)
+        values = costs if stage.fitness == "phi" else bootstrap_costs(G, terms)
         shown = G if stage.constrained else np.zeros((len(costs), 0))
         self.inner.tell(X, values, shown, terms)
         if stage.stop_fitness is not None and np.any(-values[np.all(shown <= 0, axis=1)] >= stage.stop_fitness):
