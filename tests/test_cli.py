@@ -208,6 +208,9 @@ def test_a_task_a_controller_and_an_optimizer_from_outside_wbopt(tmp_path):
         (user / name).parent.mkdir(parents=True, exist_ok=True)
         (user / name).write_text(text)
     env = {**os.environ, "PYTHONPATH": str(tmp_path / "src")}
+    refused = one_error_line(wbopt("--config-dir", str(user), "experiment=ext", cwd=tmp_path, env=env))
+    assert refused.startswith("wbopt: error: ") and "_target_='myext." in refused and "not an allowed target" in refused
+    env["WBOPT_TARGETS"] = "myext.*"  # the user allows their own package, outside any config
     out = wbopt("--config-dir", str(user), "experiment=ext", cwd=tmp_path, env=env)
     assert out.returncode == 0, out.stderr[-3000:]
     run = tmp_path / "runs/ext/weighted_sum-coordinate_search-seed1"
@@ -241,7 +244,7 @@ def test_a_sweep_with_a_failed_job_exits_nonzero_naming_it(tmp_path):
     (tmp_path / "conf" / "optimizer").mkdir(parents=True)
     (tmp_path / "conf" / "optimizer" / "failing.yaml").write_text(
         "name: failing\nx0: lower\nmake:\n  _target_: failing.FailsOnSeed2\n  _partial_: true\n")
-    env = {**os.environ, "PYTHONPATH": str(tmp_path / "src")}
+    env = {**os.environ, "PYTHONPATH": str(tmp_path / "src"), "WBOPT_TARGETS": "failing.FailsOnSeed2"}
     out = wbopt("-m", "-cd", str(tmp_path / "conf"), "experiment=g06", "optimizer=failing", "budget=2", "seed=1,2,3",
                 cwd=tmp_path, env=env)
     assert out.returncode == 1

@@ -21,6 +21,9 @@ class Experiment:
 
 
 def _make(node: DictConfig, key: str, **kwargs):
+    from wbopt.run.targets import check_node_targets
+
+    check_node_targets(node, key)  # here too: verify and Python callers build without validate_config
     try:
         return instantiate(node, **kwargs)
     except ConfigError:
@@ -119,8 +122,6 @@ def baseline_params(cfg: DictConfig, problem: RolloutProblem) -> np.ndarray:
 
 def prepare(cfg: DictConfig):
     """Validate, build the experiment and its optimizer: everything short of evaluating."""
-    from hydra.utils import instantiate
-
     from wbopt.optim import derive_seed
     from wbopt.run.validate import validate_config
 
@@ -136,7 +137,7 @@ def make_optimizer(cfg: DictConfig, dimension: int, x0, bounds):
     from wbopt.optim import Restarts
     from wbopt.optim.restarts import check_restart_settings
 
-    make = instantiate(cfg.optimizer.make)
+    make = _make(cfg.optimizer.make, "optimizer.make")
     restarts = cfg.optimizer.get("restarts", 1)
     schedule = cfg.optimizer.get("restart_schedule", "split")
     start = cfg.optimizer.get("restart_start", "random")

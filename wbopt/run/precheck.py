@@ -49,8 +49,28 @@ def _search_path(config_dir: str | None):
     return search_path
 
 
+def _check_output_dir(cfg: DictConfig, multirun: bool) -> None:
+    """The job's run folder, resolved as Hydra will: never a non-empty folder that is not a run."""
+    from hydra.core.hydra_config import HydraConfig
+
+    from wbopt.errors import ConfigError
+    from wbopt.run.runner import foreign_folder
+
+    HydraConfig.instance().set_config(cfg)
+    try:
+        key = "hydra.sweep.subdir" if multirun else "hydra.run.dir"
+        folder = os.path.join(cfg.hydra.sweep.dir, cfg.hydra.sweep.subdir) if multirun else cfg.hydra.run.dir
+    except Exception:  # noqa: BLE001 - a value known only when the job runs: the runner checks it then
+        return
+    if foreign_folder(folder):
+        raise ConfigError(key, folder, "is a non-empty folder that is not a wbopt run")
+
+
 def _task_config(cfg: DictConfig) -> DictConfig:
-    """The config a job's task function receives: without the `hydra` node."""
+    """The config a job's task function receives: without the `hydra` node (checked here)."""
+    from wbopt.run.targets import check_hydra_node
+
+    check_hydra_node(cfg.hydra)
     task = cfg.copy()
     with open_dict(task):
         task.pop("hydra", None)
@@ -82,9 +102,13 @@ def job_configs(args: argparse.Namespace):
         hydra = Hydra.create_main_hydra2(task_name="app", config_search_path=_search_path(args.config_dir))
         mode = hydra.get_mode(config_name=config_name, overrides=args.overrides)
         if not (args.multirun or mode == RunMode.MULTIRUN):
-            yield "", _task_config(hydra.compose_config(config_name, args.overrides, run_mode=RunMode.RUN))
+            cfg = hydra.compose_config(config_name, args.overrides, run_mode=RunMode.RUN)
+            task = _task_config(cfg)
+            _check_output_dir(cfg, multirun=False)
+            yield "", task
             return
         master = hydra.compose_config(config_name, args.overrides, run_mode=RunMode.MULTIRUN)
+        _task_config(master)  # the master's hydra node (launcher, sweeper, callbacks) before any job
         jobs = _sweep_jobs(master, lambda: OverridesParser.create(config_loader=hydra.config_loader))
         if jobs is None:  # values chosen during the sweep: check the fixed part now
             fixed = [o.input_line for o in OverridesParser.create().parse_overrides(args.overrides)
@@ -95,12 +119,15 @@ def job_configs(args: argparse.Namespace):
             others = tuple(o for o in overrides if not o.startswith("seed="))
             if others not in composed:
                 cfg = hydra.config_loader.load_sweep_config(master_config=master, sweep_overrides=list(overrides))
-                composed[others] = _task_config(cfg)
-            cfg = composed[others].copy()
+                composed[others] = (cfg, _task_config(cfg))
+            full, cfg = (c.copy() for c in composed[others])
             seeds = [o for o in overrides if o.startswith("seed=")]
             if seeds:
-                with open_dict(cfg):
-                    cfg.seed = OverridesParser.create().parse_override(seeds[-1]).value()
+                seed = OverridesParser.create().parse_override(seeds[-1]).value()
+                for c in (full, cfg):
+                    with open_dict(c):
+                        c.seed = seed
+            _check_output_dir(full, multirun=True)
             yield f"job #{number} ({' '.join(overrides)}): " if len(jobs) > 1 else "", cfg
     finally:
         GlobalHydra.instance().clear()

@@ -65,8 +65,22 @@ def run_job(cfg: DictConfig, out_dir: Path, controller: str | None = None) -> st
         return _run_job(cfg, out_dir, controller)
 
 
+HYDRA_ENTRIES = {".hydra", "app.log", "multirun.yaml"}  # what Hydra writes into a job's folder before the job
+
+
+def foreign_folder(out_dir: Path) -> bool:
+    """A non-empty folder that is not a wbopt run (no status.json): never written into."""
+    out_dir = Path(out_dir)
+    if not out_dir.is_dir() or (out_dir / "status.json").exists():
+        return False
+    return any(entry.name not in HYDRA_ENTRIES for entry in out_dir.iterdir())
+
+
 def _run_job(cfg: DictConfig, out_dir: Path, controller: str | None) -> str:
     out_dir = Path(out_dir)
+    if foreign_folder(out_dir):
+        log.error(f"error: {out_dir} is a non-empty folder that is not a wbopt run; choose another hydra.run.dir")
+        return "failed"
     out_dir.mkdir(parents=True, exist_ok=True)
     digest = config_digest(cfg)
     status_path = out_dir / "status.json"

@@ -3,18 +3,21 @@
 from __future__ import annotations
 
 import inspect
+import re
 
 from hydra.utils import get_object
 from omegaconf import DictConfig, OmegaConf
 
 from wbopt.errors import ConfigError
+from wbopt.run.targets import check_config_targets, check_target
 
 TOP_LEVEL = {"experiment_name", "seed", "budget", "baseline", "problem", "standup", "sim", "robot", "scene", "tasks", "controller",
              "parametrization", "fitness", "constraints", "optimizer", "hydra"}
 SIM_KEYS = {"dt", "physics_dt", "duration", "integrator", "max_velocity", "q0_deg"}
 OPTIMIZER_KEYS = {"name", "x0", "make", "restarts", "restart_schedule", "restart_start"}
 SPECIAL = {"_target_", "_partial_", "_recursive_", "_convert_", "_args_"}
-COLLECTIONS = ("scene", "tasks", "constraints")  # groups that hold named objects
+COLLECTIONS = ("scene", "tasks", "constraints")
+SAFE_NAME = re.compile(r"[A-Za-z0-9][A-Za-z0-9_.+-]{0,79}")  # groups that hold named objects
 
 
 def _check_keys(node: DictConfig, path: str, allowed: set) -> None:
@@ -28,6 +31,7 @@ def _check_keys(node: DictConfig, path: str, allowed: set) -> None:
 def _check_target(node: DictConfig, path: str) -> None:
     if "_target_" not in node:
         raise ConfigError(path, OmegaConf.to_container(node, resolve=False), "needs a _target_")
+    check_target(node._target_, f"{path}._target_")  # before anything is imported
     try:
         target = get_object(node._target_)
     except Exception:  # noqa: BLE001
@@ -41,9 +45,14 @@ def _check_target(node: DictConfig, path: str) -> None:
 def validate_config(cfg: DictConfig) -> None:
     """Structural checks; value checks happen in the constructors (ConfigError)."""
     _check_keys(cfg, "", TOP_LEVEL)
+    check_config_targets(cfg)  # every _target_, at any depth, before anything is imported
     for key in ("experiment_name", "sim", "seed", "budget"):
         if OmegaConf.is_missing(cfg, key):
             raise ConfigError(key, "???", "missing: choose an experiment (experiment=NAME)")
+    for key in ("experiment_name", "optimizer.name"):  # both name run folders
+        name = OmegaConf.select(cfg, key)
+        if not isinstance(name, str) or not SAFE_NAME.fullmatch(name):
+            raise ConfigError(key, name, "must be a plain name (letters, digits, _ . + -), not a path")
     if not isinstance(cfg.seed, int) or isinstance(cfg.seed, bool) or cfg.seed < 0:
         raise ConfigError("seed", cfg.seed, "must be a non-negative integer")
     if not isinstance(cfg.budget, int) or isinstance(cfg.budget, bool) or cfg.budget < 1:

@@ -39,6 +39,7 @@ from wbopt.objectives.link_collision import DEFAULT_CAPSULE_RADIUS, LinkCollisio
 from wbopt.run.build import build_experiment
 from wbopt.run.runner import recorded_controller
 from wbopt.run.tables import atomic_write
+from wbopt.run.validate import validate_config
 
 
 class GeometryChecks:
@@ -71,6 +72,7 @@ class GeometryChecks:
 
 def verify_run(folder: Path, cfg, tol: float = 0.0, geometry: GeometryChecks | None = None) -> dict:
     best = json.loads((folder / "best.json").read_text())
+    validate_config(cfg)  # a run folder may come from someone else: allowed targets only, before building
     exp = build_experiment(cfg)
     problem = exp.problem
     x = np.asarray(best["parameters"], dtype=float)
@@ -118,6 +120,12 @@ def main(argv=None) -> int:
     folders = [p.parent for p in sorted(args.dir.rglob("status.json"))
                if json.loads(p.read_text()).get("status") == "done" and (p.parent / "best.json").exists()]
     configs = {f: OmegaConf.load(f / "config.yaml") for f in folders}
+    try:  # every folder's config before any simulation: a doctored one names no code to run
+        for f in folders:
+            validate_config(configs[f])
+    except ConfigError as exc:
+        print(f"verify: error: {f / 'config.yaml'}: {exc}", file=sys.stderr)
+        return 2
     robots = [f for f in folders if configs[f].get("problem") is None]  # analytic problems have no rollout
     if not robots:
         print(f"verify: no finished robot runs below {args.dir}", file=sys.stderr)
