@@ -153,3 +153,41 @@ def test_checkpoint_keeps_evaluations_of_an_interrupted_run(tmp_path, monkeypatc
     df = pd.read_parquet(tmp_path / "evaluations.parquet")
     assert len(df) == 6 and list(df.columns[: len(EVALUATION_COLUMNS)]) == EVALUATION_COLUMNS
     assert json.loads((tmp_path / "status.json").read_text())["status"] == "running"
+
+
+@pytest.mark.parametrize("method,kill_at", [("cca", 37), ("cmaes", 45), ("bootstrap_cca", 61)])
+def test_a_killed_run_resumes_mid_run_with_the_tables_of_an_uninterrupted_one(tmp_path, monkeypatch, method, kill_at):
+    """Resume replays the checkpoint's told values (no pickles) and simulates only what was lost."""
+    from tests.conftest import compose_config
+    from wbopt.objectives import RolloutProblem
+    from wbopt.run import runner
+    from wbopt.run.checkpoint import CHECKPOINT_FILE
+
+    monkeypatch.setattr(runner, "CHECKPOINT_EVERY", 10)
+    overrides = ["experiment=jaco_wall", f"optimizer={method}", "budget=80", "sim.duration=0.2"]
+    if method == "bootstrap_cca":
+        overrides += ["optimizer.make.bootstrap_fraction=0.3"]
+    assert runner.run_job(compose_config(overrides), tmp_path / "whole") == "done"
+    real, calls = RolloutProblem.evaluate, {"n": 0}
+
+    def counting(self, x, kill=None):
+        calls["n"] += 1
+        if calls["n"] == kill:
+            raise KeyboardInterrupt  # killed mid-run
+        return real(self, x)
+
+    monkeypatch.setattr(RolloutProblem, "evaluate", lambda self, x: counting(self, x, kill_at))
+    with pytest.raises(KeyboardInterrupt):
+        runner.run_job(compose_config(overrides), tmp_path / "killed")
+    logged = len(pd.read_parquet(tmp_path / "killed" / "evaluations.parquet"))
+    assert 10 <= logged < kill_at and (tmp_path / "killed" / CHECKPOINT_FILE).exists()
+    calls["n"] = 0
+    monkeypatch.setattr(RolloutProblem, "evaluate", lambda self, x: counting(self, x))
+    assert runner.run_job(compose_config(overrides), tmp_path / "killed") == "done"
+    assert calls["n"] == 80 - logged + 1  # + the hand-tuned baseline's evaluation
+    whole, resumed = (pd.read_parquet(tmp_path / d / "evaluations.parquet").drop(columns="wall_time_s")
+                      for d in ("whole", "killed"))
+    pd.testing.assert_frame_equal(whole, resumed)
+    for name in ("best.json", "constraints.csv"):
+        assert (tmp_path / "whole" / name).read_text() == (tmp_path / "killed" / name).read_text()
+    assert not (tmp_path / "killed" / CHECKPOINT_FILE).exists() and not list((tmp_path / "killed").glob(".*.tmp"))

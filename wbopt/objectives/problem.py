@@ -25,6 +25,18 @@ class Evaluation:
     terms: dict = field(default_factory=dict)  # named fitness terms, logged per evaluation (a `phi_bs`
                                                # is the problem's own bootstrap fitness, optim.Stages)
 
+    def __post_init__(self):
+        # Non-finite values, as the optimizers see them (wbopt.optim.base.sanitize): a NaN or
+        # +inf g is a violation (+inf); a NaN or −inf cost is rejected: worst cost, infeasible.
+        g = np.asarray(self.g, float)
+        self.g = np.where(np.isnan(g), np.inf, g)
+        if not np.isfinite(self.cost) or not np.isfinite(self.fitness):
+            bad = self.cost if not np.isfinite(self.cost) else -self.fitness
+            self.reason = "; ".join(filter(None, [self.reason, f"non-finite cost ({bad})"]))
+            self.status = "failed" if self.status == "ok" else self.status
+            self.cost, self.fitness = np.inf, -np.inf
+        self.feasible = bool(self.feasible and np.all(self.g <= 0.0) and np.isfinite(self.cost))
+
     @property
     def max_violation(self) -> float:
         return float(max(0.0, np.max(self.g))) if self.g.size else 0.0

@@ -17,6 +17,16 @@ def derive_seed(seed: int, stream: str = "") -> int:
     return int(state % (2**31 - 2)) + 1
 
 
+def sanitize(costs, G) -> tuple[np.ndarray, np.ndarray]:
+    """Non-finite values, defined once for every optimizer: a NaN or +inf constraint value is a
+    violation (+inf), a NaN cost is the worst (+inf), and a −inf cost, which would otherwise be
+    every method's best, is rejected the same way (+inf)."""
+    costs = np.asarray(costs, float)
+    costs = np.where(np.isnan(costs) | (costs == -np.inf), np.inf, costs)
+    G = np.asarray(G, float)
+    return costs, np.where(np.isnan(G), np.inf, G)
+
+
 @dataclass
 class OptimResult:
     """The best feasible solution seen or, while none was feasible, the least violating one
@@ -46,6 +56,8 @@ class Optimizer(ABC):
         x0 = np.asarray(x0, dtype=float).reshape(-1)
         if x0.size != self.n:
             raise ConfigError("optimizer.x0", x0.tolist(), f"expected {self.n} values")
+        if not np.all(np.isfinite(x0)):
+            raise ConfigError("optimizer.x0", x0.tolist(), "must be finite")
         self.x0 = np.clip(x0, lo, hi)
         if not sigma0 > 0:
             raise ConfigError("optimizer.make.sigma0", sigma0, "must be > 0 (fraction of the box width)")
@@ -68,13 +80,14 @@ class Optimizer(ABC):
         X, costs = np.atleast_2d(np.asarray(X, float)), np.asarray(costs, float).reshape(-1)
         if len(costs) == 0:  # nothing was asked (a method that has finished)
             return
-        G = np.asarray(G, float).reshape(len(costs), -1)
+        costs, G = sanitize(costs, np.asarray(G, float).reshape(len(costs), -1))
         for x, c, g in zip(X, costs, G):
             self.evaluations += 1
-            violation = float(g.max(initial=0.0))
+            # a point without a finite cost is never the best feasible one, whatever its g
+            violation = float(g.max(initial=0.0)) if np.isfinite(c) else np.inf
             if violation <= 0 and c < self._best_cost:
                 self._best_x, self._best_cost, self._best_g = x.copy(), float(c), g.copy()
-            elif violation > 0 and violation < self._least[0]:
+            elif violation > 0 and (violation < self._least[0] or self._least[1] is None):
                 self._least = (violation, x.copy(), float(c), g.copy())
         self._tell(X, costs, G)
 
@@ -84,6 +97,9 @@ class Optimizer(ABC):
 
     def stop(self) -> bool:
         return self.evaluations >= self.budget
+
+    def close(self) -> None:
+        """Release what the method holds (threads, processes); called once the run ends, however."""
 
     @property
     def restart(self) -> int:

@@ -7,6 +7,8 @@ from dataclasses import dataclass
 import numpy as np
 import pandas as pd
 
+from wbopt.optim.base import sanitize
+
 
 @dataclass
 class MinimizeResult:
@@ -43,20 +45,27 @@ def minimize(fun, x0, *, method: str = "cca", sigma0: float = 0.1, budget: int =
     x0 = np.asarray(x0, dtype=float).reshape(-1)
     opt = entry.cls(x0.size, x0, sigma0, bounds, seed, budget, **options)
     rows, seen = [], []  # seen: (x, g, h) of every evaluation, to return the best one's g and h
-    while not opt.stop():
-        X = np.atleast_2d(opt.ask())
-        fs, G = [], []
-        for x in X:
-            f, g, h = _split(fun(x))
-            g_all = np.concatenate([g, np.abs(h) - eps_eq])
-            rows.append({"eval": len(rows) + 1, "f": f, "max_violation": float(max(0.0, g_all.max(initial=0.0))),
-                         "feasible": bool(np.all(g_all <= 0))})
-            seen.append((x.copy(), g, h))
-            fs.append(f)
-            G.append(g_all)
-        opt.tell(X, np.asarray(fs), np.asarray(G))
+    try:
+        _loop(fun, opt, eps_eq, rows, seen)
+    finally:
+        opt.close()  # also when fun raised: no thread is left waiting
     history = pd.DataFrame(rows)
     history["best_f"] = history["f"].where(history["feasible"]).cummin().ffill()  # NaN until feasible
     res = opt.result  # best feasible, or least violating: the optimizers keep it
     _, g, h = next(item for item in seen if np.array_equal(item[0], res.x))
     return MinimizeResult(res.x, res.cost, g, h, res.feasible, res.evaluations, history)
+
+
+def _loop(fun, opt, eps_eq: float, rows: list, seen: list) -> None:
+    while not opt.stop():
+        X = np.atleast_2d(opt.ask())
+        fs, G = [], []
+        for x in X:
+            f, g, h = _split(fun(x))
+            (f,), (g_all,) = sanitize([f], np.concatenate([g, np.abs(h) - eps_eq])[None])  # as the optimizer sees them
+            rows.append({"eval": len(rows) + 1, "f": f, "max_violation": float(max(0.0, g_all.max(initial=0.0))),
+                         "feasible": bool(np.all(g_all <= 0) and np.isfinite(f))})
+            seen.append((x.copy(), g, h))
+            fs.append(f)
+            G.append(g_all)
+        opt.tell(X, np.asarray(fs), np.asarray(G))

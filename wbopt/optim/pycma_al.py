@@ -7,6 +7,8 @@ import numpy as np
 
 from wbopt.optim.pycma_strategy import PycmaStrategy
 
+HUGE_VIOLATION = 1e100
+
 
 class PycmaAugmentedLagrangian(PycmaStrategy):
     """pycma ranks by its AL fitness; its coefficients are updated after every generation.
@@ -25,6 +27,9 @@ class PycmaAugmentedLagrangian(PycmaStrategy):
                                              archives=False, logging=0)
 
     def _ranking_values(self, X, costs, G) -> np.ndarray:
+        # pycma's AL asserts finite constraint values: an infinite violation (a NaN or +inf g,
+        # base.sanitize) is handed over as a huge finite one, its square still finite
+        G = np.minimum(G, HUGE_VIOLATION)
         self._values = {np.asarray(x, float).tobytes(): (float(c), g.tolist()) for x, c, g in zip(X, costs, G)}
         return np.array([self.cfun(x) for x in X])
 

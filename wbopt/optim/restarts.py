@@ -53,6 +53,8 @@ class Restarts(Optimizer):
         self._next()
 
     def _next(self) -> None:
+        if self.index >= 0:
+            self.inner.close()
         self.index += 1
         if self.index == 0 or self.start == "x0":
             x0 = self.x0
@@ -75,6 +77,9 @@ class Restarts(Optimizer):
 
     def _tell(self, X, costs, G) -> None:
         self.inner.tell(X, costs, G, self.last_terms)
+
+    def close(self) -> None:
+        self.inner.close()
 
     @property
     def stage(self) -> int:

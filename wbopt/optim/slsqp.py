@@ -46,6 +46,8 @@ class SLSQPBaseline(Optimizer):
     # -- the scipy side (worker thread) ------------------------------------------------------
     def _evaluate(self, x: np.ndarray) -> tuple[float, np.ndarray]:
         x = np.asarray(x, dtype=float)
+        if not np.all(np.isfinite(x)):  # scipy's step from non-finite values: nothing left to try
+            raise _BudgetSpent
         key = x.tobytes()
         if key not in self._cache:
             if self.evaluations + self._requests.qsize() >= self.budget:
@@ -99,3 +101,9 @@ class SLSQPBaseline(Optimizer):
 
     def stop(self) -> bool:
         return super().stop() or self._finished
+
+    def close(self) -> None:
+        """Ends scipy's thread, also when the caller stopped telling (an evaluation raised)."""
+        if self._thread is not None and self._thread.is_alive():
+            self._replies.put(None)  # a waiting _evaluate raises _BudgetSpent and the thread ends
+            self._thread.join(timeout=10)

@@ -22,7 +22,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from wbopt.errors import ConfigError
-from wbopt.optim.base import OptimResult, Optimizer, derive_seed
+from wbopt.optim.base import OptimResult, Optimizer, derive_seed, sanitize
 
 FITNESSES = ("phi", "phi_bs")
 
@@ -91,6 +91,11 @@ class Stages(Optimizer):
         self.started.append([])
         self._start(x0, self.stage_budget)
 
+    def close(self) -> None:
+        for started in self.started:
+            for opt in started:
+                opt.close()
+
     def _start(self, x0, budget: int) -> None:
         k = len(self.started[self.index])
         self.inner = self.stages[self.index].make(dimension=self.n, x0=x0, bounds=(self.lower, self.upper),
@@ -120,7 +125,7 @@ class Stages(Optimizer):
         X, costs = np.atleast_2d(np.asarray(X, float)), np.asarray(costs, float).reshape(-1)
         if len(costs) == 0:
             return
-        G = np.asarray(G, float).reshape(len(costs), -1)
+        costs, G = sanitize(costs, np.asarray(G, float).reshape(len(costs), -1))
         self.evaluations += len(costs)
         for x, g in zip(X, G):
             self._g[x.tobytes()] = g.copy()
@@ -145,7 +150,8 @@ class Stages(Optimizer):
             return r
         g = self._g.get(r.x.tobytes(), r.g)
         cost = r.cost if self.stages[i].fitness == "phi" else float("nan")  # φ itself is not known here
-        return OptimResult(r.x, cost, g, bool(g.max(initial=0.0) <= 0), r.evaluations)
+        finite = self.stages[i].fitness != "phi" or np.isfinite(cost)  # a non-finite φ is never feasible
+        return OptimResult(r.x, cost, g, bool(g.max(initial=0.0) <= 0 and finite), r.evaluations)
 
     def stage_results(self) -> list[OptimResult]:
         """Result of every started stage, in order (the last is `result`)."""

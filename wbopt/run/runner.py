@@ -11,12 +11,14 @@ from pathlib import Path
 
 import numpy as np
 import pandas as pd
+from filelock import FileLock, Timeout
 from omegaconf import DictConfig, OmegaConf
 from threadpoolctl import threadpool_limits
 from tqdm import tqdm
 
 from wbopt.errors import ConfigError
 from wbopt.run.build import baseline_params, prepare
+from wbopt.run.checkpoint import CHECKPOINT_FILE, load_replay
 from wbopt.run.tables import EVALUATION_COLUMNS, read_json, write_json, write_table, write_text
 
 
@@ -65,7 +67,7 @@ def run_job(cfg: DictConfig, out_dir: Path, controller: str | None = None) -> st
         return _run_job(cfg, out_dir, controller)
 
 
-HYDRA_ENTRIES = {".hydra", "app.log", "multirun.yaml"}  # what Hydra writes into a job's folder before the job
+HYDRA_ENTRIES = {".hydra", "app.log", "multirun.yaml", ".wbopt.lock"}  # in a job's folder before the job ran
 
 
 def foreign_folder(out_dir: Path) -> bool:
@@ -82,6 +84,23 @@ def _run_job(cfg: DictConfig, out_dir: Path, controller: str | None) -> str:
         log.error(f"error: {out_dir} is a non-empty folder that is not a wbopt run; choose another hydra.run.dir")
         return "failed"
     out_dir.mkdir(parents=True, exist_ok=True)
+    # One process per run folder: a second sweep over the same folders skips the runs another
+    # is running (the OS releases the lock when its holder dies, kill -9 included).
+    lock = FileLock(out_dir / ".wbopt.lock")
+    try:
+        lock.acquire(timeout=0)
+    except Timeout:
+        log.info(f"{out_dir} is being run by another process, skipping")
+        return "skipped"
+    try:
+        for stray in out_dir.glob(".*.tmp"):  # an atomic write cut short by a kill
+            stray.unlink()
+        return _run_locked(cfg, out_dir, controller)
+    finally:
+        lock.release()
+
+
+def _run_locked(cfg: DictConfig, out_dir: Path, controller: str | None) -> str:
     digest = config_digest(cfg)
     status_path = out_dir / "status.json"
     if status_path.exists():
@@ -107,9 +126,19 @@ def _run_job(cfg: DictConfig, out_dir: Path, controller: str | None) -> str:
         problem = exp.problem
         ident = dict(run_id=run_id, experiment=cfg.experiment_name, controller=controller, method=method,
                      seed=int(cfg.seed))
-        with tqdm(total=cfg.budget, desc=run_id, unit="rollout", leave=False, disable=None) as bar:  # terminals only
-            _optimize(opt, problem, rows, ident, progress=bar.update,
-                      checkpoint=lambda r: write_table(_ordered(pd.DataFrame(r)), out_dir / "evaluations"))
+        replay = load_replay(out_dir, digest)
+        if replay is not None:
+            log.info(f"{out_dir}: resuming after {len(replay.costs)} logged evaluations")
+
+        def checkpoint(rows, told):
+            write_table(_ordered(pd.DataFrame(rows)), out_dir / "evaluations")
+            told.save(out_dir, digest)
+
+        try:
+            with tqdm(total=cfg.budget, desc=run_id, unit="rollout", leave=False, disable=None) as bar:  # terminals only
+                _optimize(opt, problem, rows, ident, progress=bar.update, checkpoint=checkpoint, replay=replay)
+        finally:
+            opt.close()  # threads of the method (slsqp) end with the run, however it ends
         _write_results(cfg, out_dir, problem, opt, rows)
     except Exception as exc:  # noqa: BLE001 - a failed run is recorded, never lost
         if rows:
@@ -121,6 +150,7 @@ def _run_job(cfg: DictConfig, out_dir: Path, controller: str | None) -> str:
         return "failed"
     write_json(status_path, {"status": "done", "run_id": run_id, "config_digest": digest,
                              "evaluations": len(rows)})
+    (out_dir / CHECKPOINT_FILE).unlink(missing_ok=True)  # the tables hold everything now
     log.info(_summary_line(out_dir, run_id, len(rows)))
     return "done"
 
@@ -134,41 +164,60 @@ def _summary_line(out_dir: Path, run_id: str, evaluations: int) -> str:
     return text + f"; tables and plot in {out_dir}"
 
 
-CHECKPOINT_EVERY = 100  # evaluations between partial writes of the table
+CHECKPOINT_EVERY = 25  # evaluations between checkpoints (table rows + told values), at batch boundaries
 
 
-def _optimize(opt, problem, rows: list, ident: dict, checkpoint=None, progress=None) -> None:
+def _optimize(opt, problem, rows: list, ident: dict, checkpoint=None, progress=None, replay=None) -> None:
     """Ask/tell until the budget is spent, one row per evaluation appended to `rows`.
 
-    `checkpoint(rows)` is called every CHECKPOINT_EVERY evaluations, so that a run killed
-    midway still leaves its evaluations on disk.
+    `checkpoint(rows, log)` is called every CHECKPOINT_EVERY evaluations with the rows and the
+    EvaluationLog of the told values, so that a run killed midway leaves them on disk; a
+    `replay` of an interrupted run's log answers the batches it holds without simulating.
     """
-    best = -np.inf
+    from wbopt.run.checkpoint import EvaluationLog
+
+    best, told, saved = -np.inf, EvaluationLog(), 0
     while not opt.stop():
         X = np.atleast_2d(opt.ask())
         restart, stage = opt.restart, opt.stage  # of the restart and stage that asked this batch
-        costs, G, terms = [], [], []
-        for x in X:
-            t0 = time.perf_counter()
-            ev = problem.evaluate(x)
-            wall = time.perf_counter() - t0
-            if ev.feasible:
-                best = max(best, ev.fitness)
-            rows.append({**ident, "eval": len(rows) + 1, "fitness": ev.fitness, "cost": ev.cost,
-                         "max_violation": ev.max_violation, "feasible": ev.feasible,
-                         "best_fitness": best if np.isfinite(best) else np.nan, "wall_time_s": wall,
-                         "rollout_status": ev.status, "reason": ev.reason, "final_error_m": ev.final_error,
-                         "restart": restart, "stage": stage, **ev.terms})
-            costs.append(ev.cost)
-            G.append(ev.g)
-            terms.append(ev.terms)
+        logged = replay.take(len(rows), X) if replay is not None else None
+        if logged is not None:
+            costs, G, terms, old_rows = logged
+            rows.extend(dict(r) for r in old_rows)
+            best = max([best] + [r["fitness"] for r in old_rows if r["feasible"]])
             if progress is not None:
-                progress(1)
-            if checkpoint is not None and len(rows) % CHECKPOINT_EVERY == 0:
-                checkpoint(rows)
+                progress(len(X))
+        else:
+            replay = None  # the run has left the logged path (or never had one): simulate from here
+            costs, G, terms, best = _evaluate_batch(X, problem, rows, ident, best, restart, stage, progress)
         opt.tell(X, np.asarray(costs), np.asarray(G), terms)
+        told.add(X, costs, G, terms)
         for row in rows[len(rows) - len(X):]:  # the method's own current solution after this batch
             row["incumbent_violation"] = opt.incumbent_violation
+        if checkpoint is not None and len(rows) - saved >= CHECKPOINT_EVERY and logged is None:
+            checkpoint(rows, told)
+            saved = len(rows)
+
+
+def _evaluate_batch(X, problem, rows: list, ident: dict, best: float, restart: int, stage: int, progress):
+    costs, G, terms = [], [], []
+    for x in X:
+        t0 = time.perf_counter()
+        ev = problem.evaluate(x)
+        wall = time.perf_counter() - t0
+        if ev.feasible:
+            best = max(best, ev.fitness)
+        rows.append({**ident, "eval": len(rows) + 1, "fitness": ev.fitness, "cost": ev.cost,
+                     "max_violation": ev.max_violation, "feasible": ev.feasible,
+                     "best_fitness": best if np.isfinite(best) else np.nan, "wall_time_s": wall,
+                     "rollout_status": ev.status, "reason": ev.reason, "final_error_m": ev.final_error,
+                     "restart": restart, "stage": stage, **ev.terms})
+        costs.append(ev.cost)
+        G.append(ev.g)
+        terms.append(ev.terms)
+        if progress is not None:
+            progress(1)
+    return costs, G, terms, best
 
 
 def _ordered(df: pd.DataFrame) -> pd.DataFrame:

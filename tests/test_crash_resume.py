@@ -1,0 +1,82 @@
+"""Crashes and concurrency as they happen (issue 13): SIGKILLs of the whole sweep at random
+moments, sequential and joblib, then a rerun: no run lost or duplicated, tables identical to an
+uninterrupted sweep, no stray files, no orphan worker; two identical sweeps at once do each job once."""
+
+import os
+import signal
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+
+ARGS = ["-m", "experiment=jaco_wall", "budget=60", "sim.duration=0.2", "seed=1,2"]
+JOBLIB = ["hydra/launcher=joblib", "hydra.launcher.n_jobs=2"]
+
+
+def start(cwd: Path, *extra) -> subprocess.Popen:
+    return subprocess.Popen([sys.executable, "-m", "wbopt.run.app", *ARGS, *extra], cwd=cwd,
+                            stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
+
+
+def children(pid: int) -> list[int]:
+    out = subprocess.run(["pgrep", "-P", str(pid)], capture_output=True, text=True).stdout
+    return [int(p) for p in out.split()]
+
+
+def alive(pid: int) -> bool:
+    try:
+        os.kill(pid, 0)
+    except ProcessLookupError:
+        return False
+    stat = Path(f"/proc/{pid}/stat")
+    return not (stat.exists() and stat.read_text().split()[2] == "Z")
+
+
+def tables(root: Path) -> dict:
+    return {p.parent.name: pd.read_parquet(p).drop(columns="wall_time_s")
+            for p in sorted(root.rglob("evaluations.parquet"))}
+
+
+def test_sigkills_at_random_moments_lose_nothing_and_leave_nothing(tmp_path):
+    ref, work = tmp_path / "ref", tmp_path / "work"
+    ref.mkdir(), work.mkdir()
+    assert start(ref).wait(timeout=300) == 0
+    rng = np.random.default_rng(13)
+    kills = 0
+    for i in range(5):
+        proc = start(work, *(JOBLIB if i % 2 else []))
+        time.sleep(rng.uniform(3.0, 7.0))
+        workers = children(proc.pid)
+        if proc.poll() is not None:
+            break  # finished before the kill: the sweep is complete
+        os.kill(proc.pid, signal.SIGKILL)  # the parent only: its workers get no chance to clean up
+        proc.wait()
+        kills += 1
+        deadline = time.time() + 10
+        while any(alive(w) for w in workers) and time.time() < deadline:
+            time.sleep(0.2)
+        assert not any(alive(w) for w in workers), "a worker outlived its killed parent"
+    assert kills >= 3
+    assert start(work).wait(timeout=300) == 0
+    expected, got = tables(ref), tables(work)
+    assert sorted(got) == sorted(expected) and len(got) == 2  # no run lost, none duplicated
+    for name in expected:
+        pd.testing.assert_frame_equal(expected[name], got[name])
+        folder = next(work.rglob(name))
+        assert not list(folder.glob(".*.tmp")) and not (folder / "checkpoint.npz").exists()
+        for f in ("best.json", "constraints.csv"):
+            assert (folder / f).read_text() == (next(ref.rglob(name)) / f).read_text()
+
+
+def test_two_identical_sweeps_at_once_run_each_job_once(tmp_path):
+    args = ["seed=1,2,3", "budget=40"]
+    a, b = start(tmp_path, *args), start(tmp_path, *args)
+    out = a.communicate(timeout=300)[0] + b.communicate(timeout=300)[0]
+    assert a.returncode == 0 and b.returncode == 0, out[-3000:]
+    assert out.count(" evaluations, best φ = ") == 3, out[-3000:]  # each of the 3 jobs ran in one sweep only
+    assert out.count("skipping") == 3
+    for df in tables(tmp_path).values():
+        assert len(df) == 40 and df["eval"].tolist() == list(range(1, 41))
