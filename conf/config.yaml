@@ -26,6 +26,7 @@ sim:
   duration: 20.0     # s
   integrator: semi_implicit_euler   # or rk4
   max_velocity: 20.0 # rad/s; faster joints end the rollout as diverged
+  workers: 1         # processes evaluating an asked batch in parallel; results are the same for any number
   q0_deg: ???        # start configuration, degrees, at rest
 
 hydra:
@@ -41,4 +42,4 @@ hydra:
     chdir: false
     config:
       override_dirname:
-        exclude_keys: [experiment, controller, optimizer, seed]
+        exclude_keys: [experiment, controller, optimizer, seed, sim.workers]

@@ -43,3 +43,11 @@ def test_bench_standup_times_a_whole_rollout_beside_ten_mujoco_steps_per_control
     assert ten[0]["floor_per_step_us"] > 1.5 * one[0]["floor_per_step_us"]  # measured 4×
     assert [line["solver"] for line in ten[1:]] == ["daqp", "proxqp", "quadprog", "osqp"]
     assert all(line["qps"] == 100 and line["wrench_qp_us"] > 0 for line in ten[1:])
+
+
+def test_bench_workers_times_one_batch_both_ways_with_identical_results():
+    out = bench("bench_workers.py", "--batch", "4", "--workers", "2", "--repeats", "1", "experiment=jaco_wall",
+                "sim.duration=0.2")[-1]
+    assert out["batch"] == 4 and out["workers"] == 2 and out["identical"] is True
+    assert out["serial_s"] > 0 and out["pool_s"] > 0
+    assert abs(out["speedup"] - out["serial_s"] / out["pool_s"]) <= 0.01 * out["speedup"] + 1e-3

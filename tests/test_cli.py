@@ -51,8 +51,8 @@ def test_run_folder_and_table_name_the_controller(tmp_path):
 
 
 @pytest.mark.parametrize("sweep,message", [
-    ("seed=1,x", "wbopt: error: job #1 (experiment=g06 budget=2 seed=x): seed='x': must be a non-negative integer"),
-    ("budget=2,0", "wbopt: error: job #1 (experiment=g06 budget=0): budget=0: must be a positive integer (rollouts)"),
+    ("seed=1,x", "wbopt: error: job #1 (experiment=g06 budget=2 seed=x): seed='x': must be an integer in [0, 4294967295]"),
+    ("budget=2,0", "wbopt: error: job #1 (experiment=g06 budget=0): budget=0: must be an integer in [1, 10000000] (rollouts)"),
 ])
 def test_every_value_of_a_sweep_is_checked_before_any_job_runs(tmp_path, sweep, message):
     args = ["experiment=g06", sweep] if sweep.startswith("budget") else ["experiment=g06", "budget=2", sweep]

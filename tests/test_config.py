@@ -58,13 +58,13 @@ def wbopt(*args, cwd):
     ("tasks.posture.goal_deg=[1,2,3]", "tasks.posture.goal_deg=[1, 2, 3]: expected 6 finite values"),
     ("sim.duration=-1", "sim.duration=-1: must be a positive number"),
     ("sim.dt=0", "sim.dt=0: must be a positive number"),
-    ("budget=0", "budget=0: must be a positive integer (rollouts)"),
+    ("budget=0", "budget=0: must be an integer in [1, 10000000] (rollouts)"),
     ("optimizer.make.sigma0=-0.1", "optimizer.make.sigma0=-0.1: must be > 0 (fraction of the box width)"),
     ("constraints.wall.obstacle=table", "constraints.wall.obstacle='table': no such object in scene"),
     ("experiment=nope", "experiment=nope: no such config (available: g06, g07, g09, g10, hb, icub_one_hand, icub_standup, icub_standup_handtuned, icub_two_hands, jaco_wall"),
     ("optimizer=nope", "optimizer=nope: no such config (available: bootstrap_cca, cca, cmaes, "),
     ("sim.q0_deg=[0,0,0,0,0,0]", "sim.q0_deg=[0, 0, 0, 0, 0, 0]: j2s6s200_joint_2 at 0° is outside its limits [47, 313]°"),
-    ("seed=-3", "seed=-3: must be a non-negative integer"),
+    ("seed=-3", "seed=-3: must be an integer in [0, 4294967295]"),
 ])
 def test_bad_input_is_one_line_nonzero_exit(tmp_path, override, message):
     out = wbopt(override, f"hydra.run.dir={tmp_path / 'run'}", cwd=tmp_path)

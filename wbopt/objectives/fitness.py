@@ -23,7 +23,7 @@ class ReachingFitness:
     does), so φ ∈ [−1, 0]. A rollout that did not finish scores φ = −1.
     """
 
-    def __init__(self, robot, frame: str, goal, eps_max: float, u_max: float, effort: str = "sum_squares",
+    def __init__(self, robot, frame: str, goal: list[float], eps_max: float, u_max: float, effort: str = "sum_squares",
                  error_weight: float = 1.0):
         robot.frame_id(frame, key="fitness.frame")
         if not (np.isfinite(error_weight) and error_weight > 0):

@@ -12,7 +12,9 @@ from wbopt.errors import ConfigError
 
 def derive_seed(seed: int, stream: str = "") -> int:
     """A positive 31-bit seed derived from the run seed (pycma treats 0 as 'random')."""
-    words = [int(seed) & 0xFFFFFFFF] + [ord(c) for c in stream]
+    if not 0 <= int(seed) < 2**32:  # a wider seed would share its low 32 bits' streams
+        raise ConfigError("seed", seed, "must be an integer in [0, 4294967295]")
+    words = [int(seed)] + [ord(c) for c in stream]
     state = np.random.SeedSequence(words).generate_state(1)[0]
     return int(state % (2**31 - 2)) + 1
 

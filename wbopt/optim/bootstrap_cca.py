@@ -23,7 +23,7 @@ from wbopt.optim.stages import Stage, Stages
 class BootstrapCCA(Stages):
     """Two stages: `bootstrap_fraction` of the budget for the bootstrap, the rest for CCA."""
 
-    def __init__(self, dimension, x0, sigma0, bounds, seed, budget, bootstrap_fraction: float = 0.5,
+    def __init__(self, dimension, x0, sigma0: float, bounds, seed, budget, bootstrap_fraction: float = 0.5,
                  bootstrap_restart_sigma: float | None = 1e-2):
         if not (isinstance(bootstrap_fraction, (int, float)) and 0 < bootstrap_fraction < 1):
             raise ConfigError("optimizer.make.bootstrap_fraction", bootstrap_fraction, "must be in (0, 1)")

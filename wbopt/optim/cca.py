@@ -22,7 +22,7 @@ from wbopt.optim.oneplusone import OnePlusOneCMA
 class OnePlusOneCCA(OnePlusOneCMA):
     """Published defaults for dimension n (Arnold & Hansen 2012): c_c = 1/(n+2), β = 0.1/(n+2)."""
 
-    def __init__(self, dimension, x0, sigma0, bounds, seed, budget, max_box_resamples: int = 100,
+    def __init__(self, dimension, x0, sigma0: float, bounds, seed, budget, max_box_resamples: int = 100,
                  feasibility_cost_weight: float = 0.0):
         super().__init__(dimension, x0, sigma0, bounds, seed, budget, max_box_resamples, feasibility_cost_weight)
         self.c_c = 1.0 / (self.n + 2.0)

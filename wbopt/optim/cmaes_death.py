@@ -12,7 +12,7 @@ class CMAESDeathPenalty(PycmaStrategy):
     every feasible one). pycma only uses ranks, so for φ ∈ [−1, 0] this is the thesis'
     "infeasible ⇒ φ = −1" (cost 1)."""
 
-    def __init__(self, dimension, x0, sigma0, bounds, seed, budget, popsize: int | None = None,
+    def __init__(self, dimension, x0, sigma0: float, bounds, seed, budget, popsize: int | None = None,
                  death_cost: float | None = None):
         super().__init__(dimension, x0, sigma0, bounds, seed, budget, popsize)
         self.death_cost = np.inf if death_cost is None else float(death_cost)

@@ -13,7 +13,7 @@ from wbopt.optim.pycma_strategy import PycmaStrategy
 class CMAESVanillaPenalty(PycmaStrategy):
     """Ranks by f + Σ_i r max(0, g_i)² (§3.6.1; equalities arrive as |h| − ε ≤ 0)."""
 
-    def __init__(self, dimension, x0, sigma0, bounds, seed, budget, popsize: int | None = None,
+    def __init__(self, dimension, x0, sigma0: float, bounds, seed, budget, popsize: int | None = None,
                  r: float = 1e4):
         super().__init__(dimension, x0, sigma0, bounds, seed, budget, popsize)
         if not r > 0:
@@ -33,7 +33,7 @@ class CMAESAdaptivePenalty(PycmaStrategy):
     w_i starting at `w0` = 100. The weights are updated before ranking the generation.
     """
 
-    def __init__(self, dimension, x0, sigma0, bounds, seed, budget, popsize: int | None = None,
+    def __init__(self, dimension, x0, sigma0: float, bounds, seed, budget, popsize: int | None = None,
                  eps: float = 1e-3, w0: float = 100.0):
         super().__init__(dimension, x0, sigma0, bounds, seed, budget, popsize)
         if not eps > 0:

@@ -30,7 +30,7 @@ from wbopt.optim.base import Optimizer
 class OnePlusOneCMA(Optimizer):
     """Published defaults for dimension n (Arnold & Hansen 2010/2012)."""
 
-    def __init__(self, dimension, x0, sigma0, bounds, seed, budget, max_box_resamples: int = 100,
+    def __init__(self, dimension, x0, sigma0: float, bounds, seed, budget, max_box_resamples: int = 100,
                  feasibility_cost_weight: float = 0.0):
         super().__init__(dimension, x0, sigma0, bounds, seed, budget)
         if not (np.isfinite(feasibility_cost_weight) and feasibility_cost_weight >= 0):

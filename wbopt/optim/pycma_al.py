@@ -17,7 +17,7 @@ class PycmaAugmentedLagrangian(PycmaStrategy):
     this generation was told, so that no evaluation happens twice.
     """
 
-    def __init__(self, dimension, x0, sigma0, bounds, seed, budget, popsize: int | None = None,
+    def __init__(self, dimension, x0, sigma0: float, bounds, seed, budget, popsize: int | None = None,
                  find_feasible_first: bool = False):
         super().__init__(dimension, x0, sigma0, bounds, seed, budget, popsize)
         self._values: dict[bytes, tuple[float, np.ndarray]] = {}

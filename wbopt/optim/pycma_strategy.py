@@ -17,7 +17,7 @@ class PycmaStrategy(Optimizer):
     the budget decides.
     """
 
-    def __init__(self, dimension, x0, sigma0, bounds, seed, budget, popsize: int | None = None):
+    def __init__(self, dimension, x0, sigma0: float, bounds, seed, budget, popsize: int | None = None):
         super().__init__(dimension, x0, sigma0, bounds, seed, budget)
         rng = self.rng
         opts = {

@@ -29,7 +29,7 @@ class SLSQPBaseline(Optimizer):
     constraint land at g ≈ +1e-10, infeasible under g ≤ 0: scipy is given g + `margin` ≤ 0.
     """
 
-    def __init__(self, dimension, x0, sigma0, bounds, seed, budget, fd_step: float | None = None,
+    def __init__(self, dimension, x0, sigma0: float, bounds, seed, budget, fd_step: float | None = None,
                  ftol: float = 1e-10, maxiter: int = 10**6, margin: float = 1e-7):
         super().__init__(dimension, x0, sigma0, bounds, seed, budget)
         self.fd_step = None if fd_step is None else float(fd_step)

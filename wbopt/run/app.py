@@ -11,11 +11,8 @@ import json
 import math
 import os
 import shutil
-import signal
 import sys
 import tempfile
-import threading
-import time
 from pathlib import Path
 
 import hydra
@@ -26,36 +23,7 @@ from omegaconf import DictConfig, OmegaConf
 from wbopt.run.precheck import CONFIG_NAME, CONFIG_PATH, is_info_request, parse_args, precheck
 
 JOB_LOG_ENV = "WBOPT_JOB_LOG"  # folder where each job of a sweep records how it ended
-MAIN_PID_ENV = "WBOPT_MAIN_PID"  # the wbopt process; a job in another process (a launcher's worker) watches it
-_watching = False
-
-
-def _die_with_parent() -> None:
-    """In a launcher's worker process: die with the wbopt process that started it (kill -9
-    included, which leaves it no chance to stop its workers), so that no orphan keeps running
-    jobs into the run folders; what a job had done is in its checkpoint. Linux: the kernel's
-    parent-death signal; elsewhere a thread that watches the parent."""
-    global _watching
-    main_pid = int(os.environ.get(MAIN_PID_ENV, os.getpid()))
-    if _watching or os.getpid() == main_pid:
-        return
-    _watching = True
-    try:
-        import ctypes
-
-        if ctypes.CDLL(None, use_errno=True).prctl(1, signal.SIGKILL) == 0:  # PR_SET_PDEATHSIG
-            if os.getppid() != main_pid:  # the parent died before the call
-                os._exit(1)
-            return
-    except (OSError, AttributeError):
-        pass
-
-    def watch():
-        while os.getppid() == main_pid:
-            time.sleep(0.5)
-        os._exit(1)
-
-    threading.Thread(target=watch, name="wbopt-parent-watch", daemon=True).start()
+MAIN_PID_ENV = "WBOPT_MAIN_PID"  # the wbopt process; a job in a launcher's worker process dies with it
 
 
 def _suffix(override_dirname: str) -> str:
@@ -95,7 +63,9 @@ def best_fitness(out_dir: Path) -> float:
 def _hydra_main(cfg: DictConfig) -> float:
     from wbopt.run.runner import run_job
 
-    _die_with_parent()
+    from wbopt.run.lifetime import die_with_parent
+
+    die_with_parent(int(os.environ.get(MAIN_PID_ENV, os.getpid())))
     hc = HydraConfig.get()
     out_dir = Path(hc.runtime.output_dir)
     status = run_job(cfg, out_dir, controller=hc.runtime.choices.get("controller"))

@@ -26,15 +26,26 @@ def _make(node: DictConfig, key: str, **kwargs):
     check_node_targets(node, key)  # here too: verify and Python callers build without validate_config
     try:
         return instantiate(node, **kwargs)
-    except ConfigError:
-        raise
+    except ConfigError as exc:
+        raise _named(exc, key) from None
     except Exception as exc:  # Hydra wraps constructor errors; unwrap ours
         cause = exc
         while cause is not None:
             if isinstance(cause, ConfigError):
-                raise cause from None
+                raise _named(cause, key) from None
             cause = cause.__cause__ or cause.__context__
         raise ConfigError(key, OmegaConf.to_container(node).get("_target_"), " ".join(str(exc).split())) from None
+
+
+def _named(exc: ConfigError, key: str) -> ConfigError:
+    """A constructor names its keys generically (constraints.obstacle.d_min); the node's own
+    key (constraints.wall) replaces the generic one, so the line names what the user wrote."""
+    group, _, name = key.partition(".")
+    head, _, rest = exc.key.partition(".")
+    generic, _, leaf = rest.partition(".")
+    if not name or head != group or generic == name or not leaf:
+        return exc
+    return ConfigError(f"{key}.{leaf}", exc.value, exc.problem)
 
 
 def _check_priority_controller(node: DictConfig) -> None:

@@ -26,8 +26,10 @@ log = logging.getLogger("wbopt")  # Hydra sends it to the console and the run's 
 
 
 def config_digest(cfg: DictConfig) -> str:
+    """What the run's results depend on: the config without `hydra` and `sim.workers`."""
     plain = OmegaConf.to_container(cfg, resolve=True)
     plain.pop("hydra", None)
+    plain.get("sim", {}).pop("workers", None)  # the same tables for any number of workers
     return hashlib.sha256(json.dumps(plain, sort_keys=True).encode()).hexdigest()[:10]
 
 
@@ -134,11 +136,19 @@ def _run_locked(cfg: DictConfig, out_dir: Path, controller: str | None) -> str:
             write_table(_ordered(pd.DataFrame(rows)), out_dir / "evaluations")
             told.save(out_dir, digest)
 
+        pool = None
+        if cfg.sim.get("workers", 1) > 1:
+            from wbopt.run.pool import EvaluationPool
+
+            pool = EvaluationPool(OmegaConf.to_container(cfg, resolve=True), cfg.sim.workers)
         try:
             with tqdm(total=cfg.budget, desc=run_id, unit="rollout", leave=False, disable=None) as bar:  # terminals only
-                _optimize(opt, problem, rows, ident, progress=bar.update, checkpoint=checkpoint, replay=replay)
+                _optimize(opt, problem, rows, ident, progress=bar.update, checkpoint=checkpoint, replay=replay,
+                          pool=pool)
         finally:
             opt.close()  # threads of the method (slsqp) end with the run, however it ends
+            if pool is not None:
+                pool.close()
         _write_results(cfg, out_dir, problem, opt, rows)
     except Exception as exc:  # noqa: BLE001 - a failed run is recorded, never lost
         if rows:
@@ -167,7 +177,8 @@ def _summary_line(out_dir: Path, run_id: str, evaluations: int) -> str:
 CHECKPOINT_EVERY = 25  # evaluations between checkpoints (table rows + told values), at batch boundaries
 
 
-def _optimize(opt, problem, rows: list, ident: dict, checkpoint=None, progress=None, replay=None) -> None:
+def _optimize(opt, problem, rows: list, ident: dict, checkpoint=None, progress=None, replay=None,
+              pool=None) -> None:
     """Ask/tell until the budget is spent, one row per evaluation appended to `rows`.
 
     `checkpoint(rows, log)` is called every CHECKPOINT_EVERY evaluations with the rows and the
@@ -189,7 +200,7 @@ def _optimize(opt, problem, rows: list, ident: dict, checkpoint=None, progress=N
                 progress(len(X))
         else:
             replay = None  # the run has left the logged path (or never had one): simulate from here
-            costs, G, terms, best = _evaluate_batch(X, problem, rows, ident, best, restart, stage, progress)
+            costs, G, terms, best = _evaluate_batch(X, problem, rows, ident, best, restart, stage, progress, pool)
         opt.tell(X, np.asarray(costs), np.asarray(G), terms)
         told.add(X, costs, G, terms)
         for row in rows[len(rows) - len(X):]:  # the method's own current solution after this batch
@@ -199,12 +210,18 @@ def _optimize(opt, problem, rows: list, ident: dict, checkpoint=None, progress=N
             saved = len(rows)
 
 
-def _evaluate_batch(X, problem, rows: list, ident: dict, best: float, restart: int, stage: int, progress):
+def _timed(problem, x):
+    t0 = time.perf_counter()
+    ev = problem.evaluate(x)
+    return ev, time.perf_counter() - t0
+
+
+def _evaluate_batch(X, problem, rows: list, ident: dict, best: float, restart: int, stage: int, progress,
+                    pool=None):
+    """Evaluate the batch (in the pool's workers when there is one), appending one row each."""
     costs, G, terms = [], [], []
-    for x in X:
-        t0 = time.perf_counter()
-        ev = problem.evaluate(x)
-        wall = time.perf_counter() - t0
+    results = pool.evaluate(X) if pool is not None and len(X) > 1 else (_timed(problem, x) for x in X)
+    for ev, wall in results:
         if ev.feasible:
             best = max(best, ev.fitness)
         rows.append({**ident, "eval": len(rows) + 1, "fitness": ev.fitness, "cost": ev.cost,
@@ -224,10 +241,10 @@ def _ordered(df: pd.DataFrame) -> pd.DataFrame:
     return df[EVALUATION_COLUMNS + [c for c in df.columns if c not in EVALUATION_COLUMNS]]
 
 
-def _write_best(out_dir: Path, problem, res, suffix: str):
+def _write_best(out_dir: Path, problem, res, suffix: str, run_id: str):
     """best{suffix}.json, constraints{suffix}.csv and the record's tables for one result, re-simulated."""
     record = problem.record(res.x)  # re-evaluated (re-simulated): the tables do not just trust the log
-    best = {"parameters": res.x.tolist(), "parameter_names": problem.parameter_names(),
+    best = {"run_id": run_id, "parameters": res.x.tolist(), "parameter_names": problem.parameter_names(),
             "optimizer_found_feasible": res.feasible, **_evaluation_dict(record.evaluation, problem.constraint_names),
             **record.fields}
     write_json(out_dir / f"best{suffix}.json", best)
@@ -243,10 +260,11 @@ def _write_results(cfg, out_dir: Path, problem, opt, rows: list) -> None:
     write_table(df, out_dir / "evaluations")
     names = problem.constraint_names
     res = opt.result  # best feasible, or the least violating if none was feasible
-    best, record = _write_best(out_dir, problem, res, "")
+    run_id = rows[0]["run_id"]
+    best, record = _write_best(out_dir, problem, res, "", run_id)
     stages = opt.stage_results() if hasattr(opt, "stage_results") else []
     for i, earlier in enumerate(stages[:-1]):  # each earlier stage's result (thesis Table 4.2: the bootstrap's)
-        _write_best(out_dir, problem, earlier, f"_stage{i}")
+        _write_best(out_dir, problem, earlier, f"_stage{i}", run_id)
     baseline = None
     if cfg.get("baseline") is not None:
         x_base = baseline_params(cfg, problem)

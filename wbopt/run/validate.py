@@ -13,10 +13,15 @@ from wbopt.run.targets import check_config_targets, check_target
 
 TOP_LEVEL = {"experiment_name", "seed", "budget", "baseline", "problem", "standup", "sim", "robot", "scene", "tasks", "controller",
              "parametrization", "fitness", "constraints", "optimizer", "hydra"}
-SIM_KEYS = {"dt", "physics_dt", "duration", "integrator", "max_velocity", "q0_deg"}
+SIM_KEYS = {"dt", "physics_dt", "duration", "integrator", "max_velocity", "q0_deg", "workers"}
 OPTIMIZER_KEYS = {"name", "x0", "make", "restarts", "restart_schedule", "restart_start"}
 SPECIAL = {"_target_", "_partial_", "_recursive_", "_convert_", "_args_"}
 COLLECTIONS = ("scene", "tasks", "constraints")
+BUILD_ORDER = ("robot", "scene", "tasks", "controller", "parametrization", "fitness", "constraints")
+MAX_SEED = 2**32 - 1
+MAX_BUDGET = 10**7
+MAX_STEPS = 10**7  # control steps of one rollout (1e5 s at 10 ms)
+X0_KEYWORDS = {"lower", "center", "random", "idle", "baseline", "start"}
 SAFE_NAME = re.compile(r"[A-Za-z0-9][A-Za-z0-9_.+-]{0,79}")  # groups that hold named objects
 
 
@@ -28,6 +33,23 @@ def _check_keys(node: DictConfig, path: str, allowed: set) -> None:
                               f"unknown key (allowed: {', '.join(sorted(allowed - SPECIAL))})")
 
 
+NUMBER_TYPES = {"float", "int", "float | None", "int | None"}
+
+
+def _check_type(value, param: inspect.Parameter, key: str) -> None:
+    """A number where the constructor takes one (its annotation or numeric default), a list of
+    numbers where it takes `list[float]`: so that a typo names its key, not the constructor."""
+    annotation, default = str(param.annotation), param.default
+    numeric = annotation in NUMBER_TYPES or (isinstance(default, (int, float)) and not isinstance(default, bool))
+    if numeric and (isinstance(value, (str, bool)) or OmegaConf.is_config(value)):
+        if not (value is None and "None" in annotation):
+            raise ConfigError(key, value if not OmegaConf.is_config(value) else OmegaConf.to_container(value),
+                              "must be a number")
+    if annotation.startswith("list[float]") and value is not None and not _numbers(value):
+        raise ConfigError(key, value if not OmegaConf.is_config(value) else OmegaConf.to_container(value),
+                          "expected a list of numbers")
+
+
 def _check_target(node: DictConfig, path: str) -> None:
     if "_target_" not in node:
         raise ConfigError(path, OmegaConf.to_container(node, resolve=False), "needs a _target_")
@@ -37,9 +59,48 @@ def _check_target(node: DictConfig, path: str) -> None:
     except Exception:  # noqa: BLE001
         raise ConfigError(f"{path}._target_", node._target_, "cannot be imported") from None
     params = inspect.signature(target.__init__ if inspect.isclass(target) else target).parameters
+    for name, param in params.items():
+        if name in node:
+            _check_type(node[name], param, f"{path}.{name}")
     if any(p.kind is inspect.Parameter.VAR_KEYWORD for p in params.values()):
         return
     _check_keys(node, path, set(params) - {"self"} | SPECIAL)
+
+
+def _check_scalars(cfg: DictConfig) -> None:
+    if not isinstance(cfg.seed, int) or isinstance(cfg.seed, bool) or not 0 <= cfg.seed <= MAX_SEED:
+        raise ConfigError("seed", cfg.seed, f"must be an integer in [0, {MAX_SEED}]")  # derive_seed's 32 bits
+    if not isinstance(cfg.budget, int) or isinstance(cfg.budget, bool) or not 1 <= cfg.budget <= MAX_BUDGET:
+        raise ConfigError("budget", cfg.budget, f"must be an integer in [1, {MAX_BUDGET}] (rollouts)")
+    _check_keys(cfg.sim, "sim", SIM_KEYS)
+    for key in ("dt", "duration", "max_velocity"):
+        value = cfg.sim.get(key)
+        if isinstance(value, bool) or not isinstance(value, (int, float)) or not 0 < value < float("inf"):
+            raise ConfigError(f"sim.{key}", value, "must be a positive number")
+    workers = cfg.sim.get("workers", 1)
+    if isinstance(workers, bool) or not isinstance(workers, int) or not 1 <= workers <= 256:
+        raise ConfigError("sim.workers", workers, "must be an integer in [1, 256] (processes)")
+    steps = cfg.sim.duration / cfg.sim.dt
+    if steps > MAX_STEPS:
+        raise ConfigError("sim.duration", cfg.sim.duration,
+                          f"gives {steps:.3g} control steps at sim.dt = {cfg.sim.dt} s (at most {MAX_STEPS:.0e})")
+
+
+def _numbers(value) -> bool:
+    return (OmegaConf.is_list(value) or isinstance(value, list)) and all(
+        isinstance(v, (int, float)) and not isinstance(v, bool) for v in value)
+
+
+def _check_vectors(cfg: DictConfig) -> None:
+    """Lists of numbers where the runner reads them, so that a typo names its key."""
+    q0 = cfg.sim.get("q0_deg")
+    if q0 is not None and not OmegaConf.is_missing(cfg.sim, "q0_deg") and not _numbers(q0):
+        raise ConfigError("sim.q0_deg", q0, "expected a list of numbers (degrees)")
+    if cfg.get("baseline") is not None and not _numbers(cfg.baseline):
+        raise ConfigError("baseline", cfg.baseline, "expected a list of numbers (one per parameter) or null")
+    x0 = cfg.optimizer.get("x0")
+    if not (x0 in X0_KEYWORDS or _numbers(x0)):
+        raise ConfigError("optimizer.x0", x0, f"expected {'|'.join(sorted(X0_KEYWORDS))} or a list of numbers")
 
 
 def validate_config(cfg: DictConfig) -> None:
@@ -53,15 +114,8 @@ def validate_config(cfg: DictConfig) -> None:
         name = OmegaConf.select(cfg, key)
         if not isinstance(name, str) or not SAFE_NAME.fullmatch(name):
             raise ConfigError(key, name, "must be a plain name (letters, digits, _ . + -), not a path")
-    if not isinstance(cfg.seed, int) or isinstance(cfg.seed, bool) or cfg.seed < 0:
-        raise ConfigError("seed", cfg.seed, "must be a non-negative integer")
-    if not isinstance(cfg.budget, int) or isinstance(cfg.budget, bool) or cfg.budget < 1:
-        raise ConfigError("budget", cfg.budget, "must be a positive integer (rollouts)")
-    _check_keys(cfg.sim, "sim", SIM_KEYS)
-    for key in ("dt", "duration", "max_velocity"):
-        value = cfg.sim.get(key)
-        if isinstance(value, bool) or not isinstance(value, (int, float)) or not value > 0:
-            raise ConfigError(f"sim.{key}", value, "must be a positive number")
+    _check_scalars(cfg)
+    _check_vectors(cfg)
     if cfg.get("problem") is not None:
         _check_target(cfg.problem, "problem")
     elif cfg.get("standup") is not None:
@@ -73,9 +127,10 @@ def validate_config(cfg: DictConfig) -> None:
     from wbopt.optim import REGISTRY
 
     REGISTRY.check_config_name(cfg.optimizer.get("name"), cfg.optimizer.make._target_)
-    for group in ("robot", "controller", "parametrization", "fitness"):
-        _check_target(cfg[group], group)
-    for group in COLLECTIONS:
+    for group in BUILD_ORDER:  # a value interpolated elsewhere (fitness.goal ← tasks) is named where it is set
+        if group not in COLLECTIONS:
+            _check_target(cfg[group], group)
+            continue
         for name, node in cfg[group].items():
             if not isinstance(node, DictConfig):
                 raise ConfigError(f"{group}.{name}", node, "expected a mapping with a _target_")

@@ -32,12 +32,12 @@ from pathlib import Path
 
 import numpy as np
 import pandas as pd
-from omegaconf import OmegaConf
+from omegaconf import DictConfig, OmegaConf
 
 from wbopt.errors import ConfigError
 from wbopt.objectives.link_collision import DEFAULT_CAPSULE_RADIUS, LinkCollisionCheck
 from wbopt.run.build import build_experiment
-from wbopt.run.runner import recorded_controller
+from wbopt.run.runner import config_digest, recorded_controller
 from wbopt.run.tables import atomic_write
 from wbopt.run.validate import validate_config
 
@@ -70,12 +70,60 @@ class GeometryChecks:
                 "link_distance_time": t, "link_collision": bool(res.colliding(self.clearance))}
 
 
+def _read(path: Path, reader):
+    try:
+        return reader(path)
+    except Exception:  # noqa: BLE001 - a missing or garbage file is what this reports
+        return None
+
+
+def tampering(folder: Path, cfg, tol: float) -> list[str]:
+    """How the run folder's files disagree with each other (empty: they agree).
+
+    status.json's digest is that of config.yaml; best.json names this run, holds finite
+    parameters of the right number and a fitness that one of the logged evaluations has (a
+    feasible one for a feasible best); the evaluations table is readable, this run's, and as
+    long as status.json says."""
+    status = _read(folder / "status.json", lambda p: json.loads(p.read_text())) or {}
+    problems = []
+    if status.get("config_digest") != config_digest(cfg):
+        problems.append("config.yaml is not the config the run recorded in status.json (digest differs)")
+    best = _read(folder / "best.json", lambda p: json.loads(p.read_text()))
+    table = _read(folder / "evaluations.parquet", pd.read_parquet)
+    if table is None or "run_id" not in table.columns or "fitness" not in table.columns:
+        problems.append("evaluations.parquet is missing or unreadable")
+    elif len(table) != status.get("evaluations") or set(table["run_id"]) != {status.get("run_id")}:
+        problems.append(f"evaluations.parquet holds {len(table)} rows of {sorted(map(str, set(table['run_id'])))}, "
+                        f"status.json says {status.get('evaluations')} of {status.get('run_id')}")
+    if not isinstance(best, dict) or "parameters" not in best or "fitness" not in best:
+        return problems + ["best.json is missing or unreadable"]
+    x = np.asarray(best["parameters"], dtype=float) if _numbers(best["parameters"]) else np.full(1, np.nan)
+    if best.get("run_id") != status.get("run_id"):
+        problems.append(f"best.json names run {best.get('run_id')}, status.json {status.get('run_id')}")
+    if not np.all(np.isfinite(x)) or not isinstance(best["fitness"], (int, float)) or np.isnan(best["fitness"]):
+        problems.append("best.json holds non-finite parameters or a NaN fitness")
+    elif table is not None and "fitness" in table.columns:
+        rows = table[np.abs(table["fitness"] - best["fitness"]) <= tol]
+        if best.get("feasible"):
+            rows = rows[rows["feasible"]]
+        if best["fitness"] != -np.inf and rows.empty:
+            problems.append(f"no {'feasible ' if best.get('feasible') else ''}logged evaluation has best.json's "
+                            f"fitness {best['fitness']:.6g}")
+    return problems
+
+
+def _numbers(values) -> bool:
+    return isinstance(values, list) and all(isinstance(v, (int, float)) and not isinstance(v, bool) for v in values)
+
+
 def verify_run(folder: Path, cfg, tol: float = 0.0, geometry: GeometryChecks | None = None) -> dict:
     best = json.loads((folder / "best.json").read_text())
     validate_config(cfg)  # a run folder may come from someone else: allowed targets only, before building
     exp = build_experiment(cfg)
     problem = exp.problem
     x = np.asarray(best["parameters"], dtype=float)
+    if x.shape != (problem.dimension,):
+        raise ConfigError("best.json parameters", len(x), f"expected {problem.dimension} values")
     traj = problem.simulate(x)
     ev = problem.assess(traj)
     names = problem.constraint_names
@@ -118,15 +166,26 @@ def main(argv=None) -> int:
         print(f"verify: error: {exc}", file=sys.stderr)
         return 2
     folders = [p.parent for p in sorted(args.dir.rglob("status.json"))
-               if json.loads(p.read_text()).get("status") == "done" and (p.parent / "best.json").exists()]
-    configs = {f: OmegaConf.load(f / "config.yaml") for f in folders}
+               if (_read(p, lambda q: json.loads(q.read_text())) or {}).get("status") == "done"]
+    configs = {f: _read(f / "config.yaml", OmegaConf.load) for f in folders}
     try:  # every folder's config before any simulation: a doctored one names no code to run
         for f in folders:
+            if not isinstance(configs[f], DictConfig):
+                raise ConfigError("config.yaml", None, "missing or not a mapping")
             validate_config(configs[f])
     except ConfigError as exc:
         print(f"verify: error: {f / 'config.yaml'}: {exc}", file=sys.stderr)
         return 2
+    tampered = {f: tampering(f, configs[f], args.tol) for f in folders}
+    for f, problems in tampered.items():
+        for problem in problems:
+            print(f"verify: {f}: {problem}", file=sys.stderr)
+    folders = [f for f in folders if not tampered[f]]
     robots = [f for f in folders if configs[f].get("problem") is None]  # analytic problems have no rollout
+    if any(tampered.values()) and not robots:
+        print(f"verify: {sum(map(bool, tampered.values()))} run folders disagree with themselves; none verified",
+              file=sys.stderr)
+        return 1
     if not robots:
         print(f"verify: no finished robot runs below {args.dir}", file=sys.stderr)
         return 2
@@ -144,10 +203,12 @@ def main(argv=None) -> int:
               f"{r['link_distance_obstacle']} at t = {r['link_distance_time']:.4g} s: distance "
               f"{r['link_distance']:.4g} m, clearance {args.clearance:g} m", file=sys.stderr)
     bad = claims | collides
+    n_tampered = sum(map(bool, tampered.values()))
     print(f"verify: {len(rows)} runs re-simulated, {int((rows['violated'] > 0).sum())} bests violate a constraint, "
           f"{int(collides.sum())} feasible bests collide (full link geometry), "
-          f"{int(bad.sum())} disagree with their best.json; table in {out}")
-    return 1 if bad.any() else 0
+          f"{int(bad.sum())} disagree with their best.json, {n_tampered} run folders disagree with themselves; "
+          f"table in {out}")
+    return 1 if bad.any() or n_tampered else 0
 
 
 if __name__ == "__main__":

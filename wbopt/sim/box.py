@@ -10,7 +10,7 @@ from wbopt.errors import ConfigError
 class Box:
     """Axis-aligned box: `center` (m) and full `size` (m) along x, y, z."""
 
-    def __init__(self, name: str, center, size):
+    def __init__(self, name: str, center: list[float], size: list[float]):
         c = np.asarray(center, dtype=float).reshape(-1)
         s = np.asarray(size, dtype=float).reshape(-1)
         if c.size != 3 or not np.all(np.isfinite(c)):

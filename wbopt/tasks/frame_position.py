@@ -14,7 +14,7 @@ class FramePositionTask(Task):
     The goal is fixed, so ẋ* = ẍ* = 0.
     """
 
-    def __init__(self, robot, name: str, frame: str, goal, kp: float, kd: float | None = None):
+    def __init__(self, robot, name: str, frame: str, goal: list[float], kp: float, kd: float | None = None):
         super().__init__(name, kp, kd)
         self.frame = frame
         self.frame_id = robot.frame_id(frame, key=f"tasks.{name}.frame")

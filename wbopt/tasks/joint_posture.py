@@ -17,7 +17,7 @@ def joint_pd(kp, kd, goal, q, v):
 class JointPostureTask(Task):
     """q regulated to q* (given in degrees): b = Kp(q* − q) − Kd q̇."""
 
-    def __init__(self, robot, name: str, goal_deg, kp: float, kd: float | None = None):
+    def __init__(self, robot, name: str, goal_deg: list[float], kp: float, kd: float | None = None):
         super().__init__(name, kp, kd)
         self.goal = robot.vector(goal_deg, f"tasks.{name}.goal_deg", np.pi / 180)
         self._eye = np.eye(robot.nv)

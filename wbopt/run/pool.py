@@ -1,0 +1,59 @@
+"""Parallel rollouts inside a run (`sim.workers=N`): persistent worker processes, each holding
+the experiment built once from the run's config, evaluate an asked batch.
+
+An evaluation is a pure function of the parameters (BLAS single-threaded in every process),
+so the batch's results, returned in the order asked, are the same for any N: the tables of a
+run do not depend on it (wall-clock times aside), and neither does its run id. Only methods
+that ask several candidates at once (the CMA-ES variants, pycma's AL) gain; the (1+1)
+methods ask one. Workers start with the `spawn` method (no state copied from the parent
+but the config) and die with the process that started them.
+"""
+
+from __future__ import annotations
+
+import multiprocessing
+import time
+from concurrent.futures import ProcessPoolExecutor
+
+import numpy as np
+
+_problem = None  # the worker's built experiment
+
+
+def _start_worker(config: dict, parent: int) -> None:
+    global _problem
+    from omegaconf import OmegaConf
+    from threadpoolctl import threadpool_limits
+
+    from wbopt.run.build import build_experiment
+    from wbopt.run.lifetime import die_with_parent
+    from wbopt.run.validate import validate_config
+
+    die_with_parent(parent)
+    threadpool_limits(limits=1)  # as the runner's own process: the same rounding, the same tables
+    cfg = OmegaConf.create(config)
+    validate_config(cfg)
+    _problem = build_experiment(cfg).problem
+
+
+def _evaluate(x: np.ndarray):
+    t0 = time.perf_counter()
+    ev = _problem.evaluate(x)
+    return ev, time.perf_counter() - t0
+
+
+class EvaluationPool:
+    """`evaluate(X)` → [(Evaluation, wall-clock seconds)] for the rows of X, in order."""
+
+    def __init__(self, config: dict, workers: int):
+        import os
+
+        self.workers = int(workers)
+        self.executor = ProcessPoolExecutor(self.workers, mp_context=multiprocessing.get_context("spawn"),
+                                            initializer=_start_worker, initargs=(config, os.getpid()))
+
+    def evaluate(self, X) -> list:
+        return list(self.executor.map(_evaluate, np.atleast_2d(X)))
+
+    def close(self) -> None:
+        self.executor.shutdown(wait=True, cancel_futures=True)
