@@ -12,7 +12,7 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 
-ARGS = ["-m", "experiment=jaco_wall", "budget=60", "sim.duration=0.2", "seed=1,2"]
+ARGS = ["-m", "experiment=jaco_wall", "budget=300", "sim.duration=0.2", "seed=1,2"]
 JOBLIB = ["hydra/launcher=joblib", "hydra.launcher.n_jobs=2"]
 
 
@@ -59,7 +59,7 @@ def test_sigkills_at_random_moments_lose_nothing_and_leave_nothing(tmp_path):
         while any(alive(w) for w in workers) and time.time() < deadline:
             time.sleep(0.2)
         assert not any(alive(w) for w in workers), "a worker outlived its killed parent"
-    assert kills >= 3
+    assert kills == 5  # the sweep takes longer than five interrupted attempts
     assert start(work).wait(timeout=300) == 0
     expected, got = tables(ref), tables(work)
     assert sorted(got) == sorted(expected) and len(got) == 2  # no run lost, none duplicated
@@ -71,7 +71,7 @@ def test_sigkills_at_random_moments_lose_nothing_and_leave_nothing(tmp_path):
             assert (folder / f).read_text() == (next(ref.rglob(name)) / f).read_text()
 
 
-def test_two_identical_sweeps_at_once_run_each_job_once(tmp_path):
+def test_two_identical_sweeps_at_once_run_each_job_once_and_a_reordered_one_none(tmp_path):
     args = ["seed=1,2,3", "budget=40"]
     a, b = start(tmp_path, *args), start(tmp_path, *args)
     out = a.communicate(timeout=300)[0] + b.communicate(timeout=300)[0]
@@ -80,3 +80,30 @@ def test_two_identical_sweeps_at_once_run_each_job_once(tmp_path):
     assert out.count("skipping") == 3
     for df in tables(tmp_path).values():
         assert len(df) == 40 and df["eval"].tolist() == list(range(1, 41))
+    again = start(tmp_path, "seed=3,1,2", "budget=40")  # folders are named by config, not by job number
+    out = again.communicate(timeout=300)[0]
+    assert again.returncode == 0 and out.count("already done, skipping") == 3 and len(tables(tmp_path)) == 3
+
+
+REAPED = """
+import subprocess, sys, time
+from wbopt.run.lifetime import start_reaper
+old = subprocess.Popen([sys.executable, "-c", "import time; time.sleep(60)"])  # before the reaper: not its business
+start_reaper()
+new = [subprocess.Popen([sys.executable, "-c", "import time; time.sleep(60)"]) for _ in range(2)]
+print(old.pid, *[p.pid for p in new], flush=True)
+time.sleep(60)
+"""
+
+
+def test_the_reaper_kills_what_started_after_it_when_its_process_is_killed(tmp_path):
+    proc = subprocess.Popen([sys.executable, "-c", REAPED], stdout=subprocess.PIPE, text=True)
+    old, *new = map(int, proc.stdout.readline().split())
+    time.sleep(0.6)  # the reaper records every 0.2 s
+    os.kill(proc.pid, signal.SIGKILL)
+    proc.wait()
+    deadline = time.time() + 5
+    while any(alive(p) for p in new) and time.time() < deadline:
+        time.sleep(0.1)
+    assert not any(alive(p) for p in new) and alive(old)
+    os.kill(old, signal.SIGKILL)

@@ -162,7 +162,7 @@ def test_rb_benchmarks_through_study_381(tmp_path):
     b["fitness"] += 0.01
     best.write_text(json.dumps(b))
     res = subprocess.run(verify, capture_output=True, text=True, timeout=300)
-    assert res.returncode == 1 and "fitness differs by 0.01" in res.stderr
+    assert res.returncode == 1 and "no feasible logged evaluation has best.json's fitness" in res.stderr
 
 
 def test_idle_start_is_feasible_for_both_controllers():

@@ -17,6 +17,7 @@ from wbopt.errors import ConfigError
 from wbopt.objectives import LinkCollisionCheck, ObstacleDistance
 from wbopt.robots import load_urdf_robot
 from wbopt.run.build import baseline_params, build_experiment
+from wbopt.run.runner import config_digest
 from wbopt.sim import Box
 from wbopt.sim.rollout import Trajectory
 
@@ -217,6 +218,10 @@ def test_verify_reports_a_feasible_best_whose_link_crosses_an_obstacle(tmp_path)
     cfg.scene.probe = {"_target_": "wbopt.sim.Box", "center": (mid - [0.15, 0.0, 0.0]).tolist(),
                        "size": [0.3, 0.3, 0.01]}
     (run / "config.yaml").write_text(OmegaConf.to_yaml(cfg))
+    res = subprocess.run(verify, capture_output=True, text=True, timeout=300)
+    assert res.returncode == 1 and "config.yaml is not the config the run recorded" in res.stderr  # a tamper
+    status = json.loads((run / "status.json").read_text())
+    (run / "status.json").write_text(json.dumps({**status, "config_digest": config_digest(cfg)}))  # as if run so
     res = subprocess.run(verify, capture_output=True, text=True, timeout=300)
     assert res.returncode == 1
     line = [ln for ln in res.stderr.splitlines() if "meets obstacle" in ln]

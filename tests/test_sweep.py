@@ -191,3 +191,25 @@ def test_a_killed_run_resumes_mid_run_with_the_tables_of_an_uninterrupted_one(tm
     for name in ("best.json", "constraints.csv"):
         assert (tmp_path / "whole" / name).read_text() == (tmp_path / "killed" / name).read_text()
     assert not (tmp_path / "killed" / CHECKPOINT_FILE).exists() and not list((tmp_path / "killed").glob(".*.tmp"))
+
+
+@pytest.mark.parametrize("fail_at", [1, 2, 6])
+def test_a_full_disk_fails_the_run_with_one_line_not_a_traceback(tmp_path, monkeypatch, caplog, fail_at):
+    """Writes fail from the n-th on (config.yaml, status.json, a checkpoint...): the run ends failed."""
+    from tests.conftest import compose_config
+    from wbopt.run import runner, tables
+
+    real, calls = tables.atomic_write, {"n": 0}
+
+    def full_disk(path, write):
+        calls["n"] += 1
+        if calls["n"] >= fail_at:
+            raise OSError(28, "No space left on device")
+        return real(path, write)
+
+    monkeypatch.setattr(tables, "atomic_write", full_disk)
+    monkeypatch.setattr(runner, "CHECKPOINT_EVERY", 2)
+    cfg = compose_config(["experiment=jaco_wall", "budget=6", "sim.duration=0.2"])
+    assert runner.run_job(cfg, tmp_path) == "failed"
+    errors = [r.getMessage() for r in caplog.records if r.levelname == "ERROR"]
+    assert errors[-1] == f"error: cannot write the run's files in {tmp_path}: [Errno 28] No space left on device"

@@ -119,11 +119,17 @@ def main() -> None:
     log = Path(tempfile.mkdtemp(prefix="wbopt-jobs-"))
     os.environ[JOB_LOG_ENV] = str(log)
     os.environ[MAIN_PID_ENV] = str(os.getpid())
+    from wbopt.run.lifetime import start_reaper
+
+    reaper = start_reaper()  # kills what this process started if it dies (kill -9 included)
     try:
         _hydra_main()
         code = _report_failed_jobs(log)
     finally:
         shutil.rmtree(log, ignore_errors=True)
+        if reaper is not None:
+            reaper.stdin.close()  # a normal end: the reaper stops whatever is left, then exits
+            reaper.wait(timeout=30)
     sys.exit(code)
 
 

@@ -1,23 +1,45 @@
 """Worker processes die with the process that started them (kill -9 included, which leaves it
 no chance to stop them), so that no orphan keeps running jobs or rollouts into run folders; what
-a job had done is in its checkpoint. Linux: the kernel's parent-death signal; elsewhere a
-thread that watches the parent."""
+a job had done is in its checkpoint.
+
+Two mechanisms: `die_with_parent`, called in a worker (the kernel's parent-death signal on
+Linux, a watching thread elsewhere), and on Linux the reaper, a small process `wbopt` starts
+first: it records the descendants of `wbopt` every 0.2 s and, once its pipe from `wbopt` closes
+(its exit, or its death), kills those still alive — also workers killed mid-start-up, before
+any code of theirs ran (`python -m wbopt.run.lifetime PID`)."""
 
 from __future__ import annotations
 
 import os
+import select
 import signal
+import subprocess
+import sys
 import threading
 import time
 
 _watching = False
 
 
+def _alive(pid: int) -> bool:
+    try:
+        os.kill(pid, 0)
+    except ProcessLookupError:
+        return False
+    except PermissionError:
+        return True
+    return True
+
+
 def die_with_parent(parent: int) -> None:
     """Call in the child, with the pid of the process that should outlive it (once per process)."""
     global _watching
-    if _watching or os.getpid() == parent or os.getppid() != parent:  # not its direct child (submitit's jobs)
+    if _watching or os.getpid() == parent:
         return
+    if os.getppid() != parent:
+        if not _alive(parent):  # orphaned before this ran (killed while the worker started)
+            os._exit(1)
+        return  # a grandchild (submitit's jobs run under its own process): its parent is not ours to watch
     _watching = True
     try:
         import ctypes
@@ -35,3 +57,58 @@ def die_with_parent(parent: int) -> None:
         os._exit(1)
 
     threading.Thread(target=watch, name="wbopt-parent-watch", daemon=True).start()
+
+
+def _processes() -> dict[int, tuple[int, str]]:
+    """pid → (parent pid, start time) of every process, from /proc."""
+    table = {}
+    for entry in os.listdir("/proc"):
+        if entry.isdigit():
+            try:
+                with open(f"/proc/{entry}/stat") as fh:
+                    fields = fh.read().rsplit(")", 1)[1].split()
+            except OSError:
+                continue
+            table[int(entry)] = (int(fields[1]), fields[19])  # ppid, starttime
+    return table
+
+
+def _descendants(root: int, table: dict) -> dict[int, str]:
+    found, frontier = {}, [root]
+    while frontier:
+        parent = frontier.pop()
+        for pid, (ppid, start) in table.items():
+            if ppid == parent and pid not in found:
+                found[pid] = start
+                frontier.append(pid)
+    return found
+
+
+def reap(root: int, before: dict[int, str], period: float = 0.2) -> None:
+    """Record root's descendants until stdin closes, then SIGKILL those still alive (same start
+    time), except those it had when it started the reaper (`before`)."""
+    known: dict[int, str] = {}
+    while not select.select([sys.stdin], [], [], period)[0] or sys.stdin.read(1):  # until EOF
+        known.update(_descendants(root, _processes()))
+    known.update(_descendants(root, _processes()))
+    known = {pid: start for pid, start in known.items() if before.get(pid) != start and pid != os.getpid()}
+    table = _processes()
+    for pid, start in known.items():
+        if pid in table and table[pid][1] == start:
+            try:
+                os.kill(pid, signal.SIGKILL)
+            except ProcessLookupError:
+                pass
+
+
+def start_reaper():
+    """The reaper for this process (Linux; None elsewhere)."""
+    if not os.path.isdir("/proc"):
+        return None
+    before = ",".join(f"{pid}:{start}" for pid, start in _descendants(os.getpid(), _processes()).items())
+    return subprocess.Popen([sys.executable, "-m", "wbopt.run.lifetime", str(os.getpid()), before],
+                            stdin=subprocess.PIPE, start_new_session=True)  # a Ctrl-C here is not its
+
+
+if __name__ == "__main__":
+    reap(int(sys.argv[1]), {int(pid): start for pid, start in (item.split(":") for item in sys.argv[2].split(",") if item)})

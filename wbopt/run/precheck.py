@@ -120,14 +120,17 @@ def job_configs(args: argparse.Namespace):
             if others not in composed:
                 cfg = hydra.config_loader.load_sweep_config(master_config=master, sweep_overrides=list(overrides))
                 composed[others] = (cfg, _task_config(cfg))
-            full, cfg = (c.copy() for c in composed[others])
+            full, cfg = composed[others]
             seeds = [o for o in overrides if o.startswith("seed=")]
             if seeds:
                 seed = OverridesParser.create().parse_override(seeds[-1]).value()
-                for c in (full, cfg):
-                    with open_dict(c):
-                        c.seed = seed
+                with open_dict(full):
+                    full.seed = seed  # the shared full config: only its folder is read, just below
             _check_output_dir(full, multirun=True)
+            cfg = cfg.copy()
+            if seeds:
+                with open_dict(cfg):
+                    cfg.seed = seed
             yield f"job #{number} ({' '.join(overrides)}): " if len(jobs) > 1 else "", cfg
     finally:
         GlobalHydra.instance().clear()

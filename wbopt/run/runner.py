@@ -98,6 +98,9 @@ def _run_job(cfg: DictConfig, out_dir: Path, controller: str | None) -> str:
         for stray in out_dir.glob(".*.tmp"):  # an atomic write cut short by a kill
             stray.unlink()
         return _run_locked(cfg, out_dir, controller)
+    except OSError as exc:  # a full or read-only disk: not even the failure could be recorded
+        log.error(f"error: cannot write the run's files in {out_dir}: {exc}")
+        return "failed"
     finally:
         lock.release()
 

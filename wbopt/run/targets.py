@@ -39,13 +39,16 @@ LOG_FILE_PREFIX = "${hydra.runtime.output_dir}/"
 _DOTTED = re.compile(r"[A-Za-z][A-Za-z0-9_]*(\.[A-Za-z][A-Za-z0-9_]*)+")
 
 
-def user_allowed() -> frozenset[str]:
-    """Names (and `prefix.*` patterns) the user allowed: entry points and WBOPT_TARGETS."""
+@lru_cache(maxsize=1)
+def _entry_point_names() -> frozenset[str]:
     from importlib.metadata import entry_points
 
-    names = {ep.value.replace(":", ".") for ep in entry_points(group=ENTRY_POINT_GROUP)}
-    names |= {n.strip() for n in os.environ.get(ENV_VAR, "").split(",") if n.strip()}
-    return frozenset(names)
+    return frozenset(ep.value.replace(":", ".") for ep in entry_points(group=ENTRY_POINT_GROUP))
+
+
+def user_allowed() -> frozenset[str]:
+    """Names (and `prefix.*` patterns) the user allowed: entry points and WBOPT_TARGETS."""
+    return _entry_point_names() | {n.strip() for n in os.environ.get(ENV_VAR, "").split(",") if n.strip()}
 
 
 def _user_allows(name: str, allowed: frozenset[str]) -> bool:
