@@ -40,26 +40,41 @@ def tables(root: Path) -> dict:
             for p in sorted(root.rglob("evaluations.parquet"))}
 
 
+def logged(root: Path) -> int:
+    """Evaluations the runs below root have checkpointed so far."""
+    total = 0
+    for p in root.rglob("evaluations.parquet"):
+        try:
+            total += len(pd.read_parquet(p))
+        except Exception:  # noqa: BLE001 - replaced while read
+            pass
+    return total
+
+
 def test_sigkills_at_random_moments_lose_nothing_and_leave_nothing(tmp_path):
+    """The first kill falls in the start-up (workers still importing), the other four at random
+    points of the sweep's progress (600 evaluations in all), alternating sequential and joblib."""
     ref, work = tmp_path / "ref", tmp_path / "work"
     ref.mkdir(), work.mkdir()
     assert start(ref).wait(timeout=300) == 0
     rng = np.random.default_rng(13)
-    kills = 0
+    marks = sorted(rng.choice(np.arange(50, 575, 25), size=4, replace=False))
     for i in range(5):
         proc = start(work, *(JOBLIB if i % 2 else []))
-        time.sleep(rng.uniform(3.0, 7.0))
+        if i == 0:
+            time.sleep(rng.uniform(1.0, 4.0))
+        else:
+            deadline = time.time() + 120
+            while logged(work) < marks[i - 1] and proc.poll() is None and time.time() < deadline:
+                time.sleep(0.05)
         workers = children(proc.pid)
-        if proc.poll() is not None:
-            break  # finished before the kill: the sweep is complete
+        assert proc.poll() is None, "the sweep ended before its kill"
         os.kill(proc.pid, signal.SIGKILL)  # the parent only: its workers get no chance to clean up
         proc.wait()
-        kills += 1
         deadline = time.time() + 10
         while any(alive(w) for w in workers) and time.time() < deadline:
             time.sleep(0.2)
         assert not any(alive(w) for w in workers), "a worker outlived its killed parent"
-    assert kills == 5  # the sweep takes longer than five interrupted attempts
     assert start(work).wait(timeout=300) == 0
     expected, got = tables(ref), tables(work)
     assert sorted(got) == sorted(expected) and len(got) == 2  # no run lost, none duplicated

@@ -53,7 +53,9 @@ class EvaluationPool:
                                             initializer=_start_worker, initargs=(config, os.getpid()))
 
     def evaluate(self, X) -> list:
-        return list(self.executor.map(_evaluate, np.atleast_2d(X)))
+        X = np.atleast_2d(X)
+        chunk = max(1, len(X) // (2 * self.workers))  # fewer round trips; two chunks a worker keep the load even
+        return list(self.executor.map(_evaluate, X, chunksize=chunk))
 
     def close(self) -> None:
         self.executor.shutdown(wait=True, cancel_futures=True)
