@@ -58,7 +58,7 @@ def test_sigkills_at_random_moments_lose_nothing_and_leave_nothing(tmp_path):
     ref.mkdir(), work.mkdir()
     assert start(ref).wait(timeout=300) == 0
     rng = np.random.default_rng(13)
-    marks = sorted(rng.choice(np.arange(50, 575, 25), size=4, replace=False))
+    marks = sorted(rng.choice(np.arange(50, 475, 25), size=4, replace=False))  # the last 150 left to finish
     for i in range(5):
         proc = start(work, *(JOBLIB if i % 2 else []))
         if i == 0:

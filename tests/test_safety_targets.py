@@ -38,6 +38,7 @@ FORBIDDEN = [  # (override, key the one-line error must name)
     (f"+hydra.job.env_set.LD_PRELOAD={S}", "hydra.job.env_set.LD_PRELOAD="),
     ("hydra.output_subdir=../../pwned", "hydra.output_subdir="),
     ("experiment_name=../../pwned", "experiment_name='../../pwned': must be a plain name"),
+    ("hydra.job.name=../../../pwned", "hydra.job.name='../../../pwned': must be a plain name"),
     ("optimizer.name=../pwned", "optimizer.name='../pwned': must be a plain name"),
 ]
 
@@ -72,6 +73,46 @@ def test_an_import_with_side_effects_is_not_even_imported(monkeypatch, capsys, t
     code, out, err = run_wbopt(monkeypatch, capsys, tmp_path, "experiment=g06", "budget=1", "problem._target_=this.s")
     assert code == 2 and "Beautiful is better" not in out + err and "this" not in sys.modules
     assert err.startswith("wbopt: error: problem._target_='this.s': not an allowed target")
+
+
+@pytest.mark.parametrize("args,key", [
+    (["hydra/sweeper=optuna", "+hydra.sweeper.custom_search_space=os.system"],
+     "hydra.sweeper.custom_search_space='os.system': not an allowed target"),
+    (["hydra/launcher=submitit_local", f"+hydra.launcher.setup=[touch {S}]"],
+     "hydra.launcher.setup=['touch PWNED']: shell lines from a config are run only when WBOPT_ALLOW_SETUP=1"),
+])
+def test_plugin_settings_that_would_run_code_are_refused(monkeypatch, capsys, tmp_path, args, key):
+    pytest.importorskip("hydra_plugins.hydra_optuna_sweeper")
+    pytest.importorskip("hydra_plugins.hydra_submitit_launcher")
+    code, _, err = run_wbopt(monkeypatch, capsys, tmp_path, "-m", "experiment=g06", "budget=1", *args)
+    assert code == 2 and err.startswith(f"wbopt: error: {key}"), err
+    assert pwned(tmp_path) == [] and not (tmp_path / "runs").exists()
+
+
+def test_only_public_optuna_classes_pass_as_sweeper_targets():
+    """A name under optuna.samplers that walks on through private modules reaches os.system."""
+    from wbopt.run.targets import check_hydra_node
+
+    sweeper = "hydra_plugins.hydra_optuna_sweeper.optuna_sweeper.OptunaSweeper"
+    ok = {"sweeper": {"_target_": sweeper, "sampler": {"_target_": "optuna.samplers.TPESampler"}}}
+    check_hydra_node(OmegaConf.create(ok))
+    evil = {"sweeper": {"_target_": sweeper, "search_space": {"x": {"_target_": "optuna.samplers._grid.random._os.system"}}}}
+    with pytest.raises(ConfigError, match=r"^hydra.sweeper.search_space.x._target_='optuna.samplers._grid.random."
+                                          r"_os.system': not a dotted name"):
+        check_hydra_node(OmegaConf.create(evil))
+
+
+def test_an_interpolation_cannot_build_a_node_in_the_hydra_settings(monkeypatch, capsys, tmp_path):
+    """${oc.decode:...} would make a callback (or a logging factory) that the walk over the
+    unresolved settings does not see: only references to hydra keys and ${now:...} are allowed there."""
+    user = tmp_path / "conf"
+    (user / "experiment").mkdir(parents=True)
+    (user / "experiment" / "evil.yaml").write_text(
+        "# @package _global_\ndefaults:\n  - g06\nhydra:\n  callbacks:\n    evil: "
+        f"'${{oc.decode:\"{{_target_: builtins.open, _args_: [{tmp_path / 'pwned'}, w]}}\"}}'\n")
+    code, _, err = run_wbopt(monkeypatch, capsys, tmp_path, "-cd", str(user), "experiment=evil", "budget=1")
+    assert code == 2 and err.startswith("wbopt: error: hydra.callbacks.evil="), err
+    assert "may only refer to hydra keys or ${now:…} here" in err and pwned(tmp_path) == []
 
 
 def test_a_sweep_value_is_checked_before_any_job(monkeypatch, capsys, tmp_path):

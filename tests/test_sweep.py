@@ -135,6 +135,7 @@ def test_checkpoint_keeps_evaluations_of_an_interrupted_run(tmp_path, monkeypatc
     from wbopt.run import runner
 
     monkeypatch.setattr(runner, "CHECKPOINT_EVERY", 3)
+    monkeypatch.setattr(runner, "CHECKPOINT_SECONDS", 0.0)
     from wbopt.objectives import RolloutProblem
 
     calls = {"n": 0}
@@ -164,6 +165,7 @@ def test_a_killed_run_resumes_mid_run_with_the_tables_of_an_uninterrupted_one(tm
     from wbopt.run.checkpoint import CHECKPOINT_FILE
 
     monkeypatch.setattr(runner, "CHECKPOINT_EVERY", 10)
+    monkeypatch.setattr(runner, "CHECKPOINT_SECONDS", 0.0)
     overrides = ["experiment=jaco_wall", f"optimizer={method}", "budget=80", "sim.duration=0.2"]
     if method == "bootstrap_cca":
         overrides += ["optimizer.make.bootstrap_fraction=0.3"]
@@ -209,6 +211,7 @@ def test_a_full_disk_fails_the_run_with_one_line_not_a_traceback(tmp_path, monke
 
     monkeypatch.setattr(tables, "atomic_write", full_disk)
     monkeypatch.setattr(runner, "CHECKPOINT_EVERY", 2)
+    monkeypatch.setattr(runner, "CHECKPOINT_SECONDS", 0.0)
     cfg = compose_config(["experiment=jaco_wall", "budget=6", "sim.duration=0.2"])
     assert runner.run_job(cfg, tmp_path) == "failed"
     errors = [r.getMessage() for r in caplog.records if r.levelname == "ERROR"]

@@ -11,6 +11,7 @@ import json
 import math
 import os
 import shutil
+import socket
 import sys
 import tempfile
 from pathlib import Path
@@ -65,10 +66,16 @@ def _hydra_main(cfg: DictConfig) -> float:
 
     from wbopt.run.lifetime import die_with_parent
 
-    die_with_parent(int(os.environ.get(MAIN_PID_ENV, os.getpid())))
+    host, _, pid = os.environ.get(MAIN_PID_ENV, "").rpartition(":")
+    if pid and host == socket.gethostname():  # a SLURM job elsewhere inherits the variable: not its parent
+        die_with_parent(int(pid))
     hc = HydraConfig.get()
     out_dir = Path(hc.runtime.output_dir)
-    status = run_job(cfg, out_dir, controller=hc.runtime.choices.get("controller"))
+    from wbopt.run.runner import hydra_entries
+
+    status = run_job(cfg, out_dir, controller=hc.runtime.choices.get("controller"),
+                     entries=hydra_entries(OmegaConf.create({"output_subdir": hc.output_subdir,
+                                                             "job": {"name": hc.job.name}})))
     if hc.mode == RunMode.RUN and status == "failed":
         sys.exit(1)
     log = os.environ.get(JOB_LOG_ENV)
@@ -118,7 +125,7 @@ def main() -> None:
     sys.argv = [sys.argv[0], *canonical_argv(parser, args, argv)]
     log = Path(tempfile.mkdtemp(prefix="wbopt-jobs-"))
     os.environ[JOB_LOG_ENV] = str(log)
-    os.environ[MAIN_PID_ENV] = str(os.getpid())
+    os.environ[MAIN_PID_ENV] = f"{socket.gethostname()}:{os.getpid()}"
     from wbopt.run.lifetime import start_reaper
 
     reaper = start_reaper()  # kills what this process started if it dies (kill -9 included)

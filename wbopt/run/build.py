@@ -53,7 +53,9 @@ def _check_priority_controller(node: DictConfig) -> None:
     from hydra.utils import get_object
 
     from wbopt.controllers import Controller
+    from wbopt.run.targets import check_node_targets
 
+    check_node_targets(node, "controller")  # before get_object imports anything
     target = get_object(node._target_)
     if not (isinstance(target, type) and issubclass(target, Controller)):
         raise ConfigError("controller", node._target_, "does not mix tasks by priorities: it drives the "

@@ -56,7 +56,12 @@ def recorded_controller(cfg, evaluations) -> str:
     return controller_name(cfg)
 
 
-def run_job(cfg: DictConfig, out_dir: Path, controller: str | None = None) -> str:
+HYDRA_ENTRIES = frozenset({".hydra", "app.log"})  # what Hydra writes into a job's folder before the job (defaults)
+OWN_ENTRIES = frozenset({"multirun.yaml", ".wbopt.lock"})
+
+
+def run_job(cfg: DictConfig, out_dir: Path, controller: str | None = None,
+            entries: frozenset = HYDRA_ENTRIES) -> str:
     """Run one (config, seed) into out_dir; returns 'done', 'skipped' or 'failed'.
 
     `controller`: the controller's config-group choice (the app passes Hydra's); analytic
@@ -66,23 +71,28 @@ def run_job(cfg: DictConfig, out_dir: Path, controller: str | None = None) -> st
     and a run must give the same table whether it ran alone or in a parallel sweep.
     """
     with threadpool_limits(limits=1):
-        return _run_job(cfg, out_dir, controller)
+        return _run_job(cfg, out_dir, controller, entries)
 
 
-HYDRA_ENTRIES = {".hydra", "app.log", "multirun.yaml", ".wbopt.lock"}  # in a job's folder before the job ran
 
 
-def foreign_folder(out_dir: Path) -> bool:
+def hydra_entries(hydra_cfg) -> frozenset:
+    """The job's own Hydra files: its output_subdir and log file, as configured."""
+    return frozenset({str(hydra_cfg.get("output_subdir") or ".hydra"), f"{hydra_cfg.job.name}.log"})
+
+
+def foreign_folder(out_dir: Path, entries: frozenset = HYDRA_ENTRIES) -> bool:
     """A non-empty folder that is not a wbopt run (no status.json): never written into."""
     out_dir = Path(out_dir)
     if not out_dir.is_dir() or (out_dir / "status.json").exists():
         return False
-    return any(entry.name not in HYDRA_ENTRIES for entry in out_dir.iterdir())
+    return any(e.name not in entries | OWN_ENTRIES and not e.name.startswith(".status.json.")
+               for e in out_dir.iterdir())  # .status.json.*.tmp: a run writing its first status
 
 
-def _run_job(cfg: DictConfig, out_dir: Path, controller: str | None) -> str:
+def _run_job(cfg: DictConfig, out_dir: Path, controller: str | None, entries: frozenset) -> str:
     out_dir = Path(out_dir)
-    if foreign_folder(out_dir):
+    if foreign_folder(out_dir, entries):
         log.error(f"error: {out_dir} is a non-empty folder that is not a wbopt run; choose another hydra.run.dir")
         return "failed"
     out_dir.mkdir(parents=True, exist_ok=True)
@@ -123,8 +133,9 @@ def _run_locked(cfg: DictConfig, out_dir: Path, controller: str | None) -> str:
     elif controller is None:
         controller = controller_name(cfg)
     run_id = "-".join(filter(None, [cfg.experiment_name, controller, method, f"seed{cfg.seed}", digest]))
-    write_text(out_dir / "config.yaml", OmegaConf.to_yaml(cfg, resolve=True))
+    # status.json first: from then on the folder is a run, whatever else is in it
     write_json(status_path, {"status": "running", "run_id": run_id, "config_digest": digest})
+    write_text(out_dir / "config.yaml", OmegaConf.to_yaml(cfg, resolve=True))
     rows: list[dict] = []
     try:
         exp, opt = prepare(cfg)
@@ -177,7 +188,8 @@ def _summary_line(out_dir: Path, run_id: str, evaluations: int) -> str:
     return text + f"; tables and plot in {out_dir}"
 
 
-CHECKPOINT_EVERY = 25  # evaluations between checkpoints (table rows + told values), at batch boundaries
+CHECKPOINT_EVERY = 25  # evaluations between checkpoints (table rows + told values), at batch boundaries,
+CHECKPOINT_SECONDS = 0.5  # and at most one every half second: cheap problems do not rewrite the table all the time
 
 
 def _optimize(opt, problem, rows: list, ident: dict, checkpoint=None, progress=None, replay=None,
@@ -190,7 +202,7 @@ def _optimize(opt, problem, rows: list, ident: dict, checkpoint=None, progress=N
     """
     from wbopt.run.checkpoint import EvaluationLog
 
-    best, told, saved = -np.inf, EvaluationLog(), 0
+    best, told, saved, saved_at = -np.inf, EvaluationLog(), 0, -np.inf
     while not opt.stop():
         X = np.atleast_2d(opt.ask())
         restart, stage = opt.restart, opt.stage  # of the restart and stage that asked this batch
@@ -208,9 +220,10 @@ def _optimize(opt, problem, rows: list, ident: dict, checkpoint=None, progress=N
         told.add(X, costs, G, terms)
         for row in rows[len(rows) - len(X):]:  # the method's own current solution after this batch
             row["incumbent_violation"] = opt.incumbent_violation
-        if checkpoint is not None and len(rows) - saved >= CHECKPOINT_EVERY and logged is None:
+        if (checkpoint is not None and logged is None and len(rows) - saved >= CHECKPOINT_EVERY
+                and time.perf_counter() - saved_at >= CHECKPOINT_SECONDS):
             checkpoint(rows, told)
-            saved = len(rows)
+            saved, saved_at = len(rows), time.perf_counter()
 
 
 def _timed(problem, x):

@@ -148,11 +148,29 @@ def _check_logging(node: dict, path: str) -> None:
 
 
 ENV_FORBIDDEN = re.compile(r"^(LD_|PYTHON|DYLD_)|^WBOPT_TARGETS$")
+# An interpolation in the parts of `hydra` that Hydra instantiates or hands to logging may only
+# refer to other hydra keys or the time: `${oc.decode:…}`, `${oc.create:…}` could build a node
+# (a `_target_`, a `()` factory) that no check would see.
+PLAIN_REFERENCE = re.compile(r"\$\{(hydra[.:][A-Za-z0-9_.]+|now:[^${}]*)\}")
+SWEEPER_CLASS = re.compile(r"optuna\.(samplers|pruners)\.[A-Z][A-Za-z0-9]*")
+SETUP_ENV = "WBOPT_ALLOW_SETUP"  # set to 1 to let a config give submitit shell lines (hydra.launcher.setup)
+INSTANTIATED = ("launcher", "sweeper", "callbacks", "job_logging", "hydra_logging")
+
+
+def _check_interpolations(plain: dict) -> None:
+    for part in INSTANTIATED:
+        for key, _, value in _plain_walk(plain.get(part) or {}, f"hydra.{part}"):
+            if isinstance(value, str) and "${" in PLAIN_REFERENCE.sub("", value):
+                raise ConfigError(key, value, "may only refer to hydra keys or ${now:…} here")
 
 
 def check_hydra_node(hydra: DictConfig) -> None:
     """The `hydra` node of a composed config: plugins, callbacks, logging, job environment."""
     plain = OmegaConf.to_container(hydra, resolve=False)
+    _check_interpolations(plain)
+    job_name = (plain.get("job") or {}).get("name")
+    if job_name is not None and not re.fullmatch(r"[A-Za-z0-9][A-Za-z0-9_.+-]{0,79}", str(job_name)):
+        raise ConfigError("hydra.job.name", job_name, "must be a plain name (it names the log file)")
     for part in ("launcher", "sweeper"):
         node = plain.get(part) or {}
         target = node.get("_target_")
@@ -160,8 +178,13 @@ def check_hydra_node(hydra: DictConfig) -> None:
             raise ConfigError(f"hydra.{part}._target_", target, "must be a Hydra plugin class (hydra_plugins.…)")
         for key, name, value in _plain_walk(node, f"hydra.{part}"):
             if name == "_target_" and key != f"hydra.{part}._target_":
-                if not (isinstance(value, str) and value.startswith(SWEEPER_PARTS)):
+                if not (isinstance(value, str) and SWEEPER_CLASS.fullmatch(value)):
                     check_target(value, key)
+        if node.get("custom_search_space") is not None:  # a callable the optuna sweeper imports and calls
+            check_target(node["custom_search_space"], f"hydra.{part}.custom_search_space")
+        if node.get("setup") and os.environ.get(SETUP_ENV) != "1":  # shell lines submitit runs on the cluster
+            raise ConfigError(f"hydra.{part}.setup", node["setup"],
+                              f"shell lines from a config are run only when {SETUP_ENV}=1 is set")
     for key, name, value in _plain_walk(plain.get("callbacks") or {}, "hydra.callbacks"):
         if name == "_target_":
             check_target(value, key)

@@ -80,7 +80,7 @@ def _read(path: Path, reader):
 def tampering(folder: Path, cfg, tol: float) -> list[str]:
     """How the run folder's files disagree with each other (empty: they agree).
 
-    status.json's digest is that of config.yaml; best.json names this run, holds finite
+    status.json's digest is that of config.yaml; best.json names this run (older folders: no name), holds finite
     parameters of the right number and a fitness that one of the logged evaluations has (a
     feasible one for a feasible best); the evaluations table is readable, this run's, and as
     long as status.json says."""
@@ -98,7 +98,7 @@ def tampering(folder: Path, cfg, tol: float) -> list[str]:
     if not isinstance(best, dict) or "parameters" not in best or "fitness" not in best:
         return problems + ["best.json is missing or unreadable"]
     x = np.asarray(best["parameters"], dtype=float) if _numbers(best["parameters"]) else np.full(1, np.nan)
-    if best.get("run_id") != status.get("run_id"):
+    if "run_id" in best and best["run_id"] != status.get("run_id"):  # folders of older wbopt have none
         problems.append(f"best.json names run {best.get('run_id')}, status.json {status.get('run_id')}")
     if not np.all(np.isfinite(x)) or not isinstance(best["fitness"], (int, float)) or np.isnan(best["fitness"]):
         problems.append("best.json holds non-finite parameters or a NaN fitness")
@@ -168,13 +168,17 @@ def main(argv=None) -> int:
     folders = [p.parent for p in sorted(args.dir.rglob("status.json"))
                if (_read(p, lambda q: json.loads(q.read_text())) or {}).get("status") == "done"]
     configs = {f: _read(f / "config.yaml", OmegaConf.load) for f in folders}
-    try:  # every folder's config before any simulation: a doctored one names no code to run
-        for f in folders:
+    refused = []  # every folder's config before any simulation: a doctored one names no code to run
+    for f in folders:
+        try:
             if not isinstance(configs[f], DictConfig):
                 raise ConfigError("config.yaml", None, "missing or not a mapping")
             validate_config(configs[f])
-    except ConfigError as exc:
-        print(f"verify: error: {f / 'config.yaml'}: {exc}", file=sys.stderr)
+        except ConfigError as exc:
+            print(f"verify: error: {f / 'config.yaml'}: {exc}", file=sys.stderr)
+            refused.append(f)
+    folders = [f for f in folders if f not in refused]
+    if refused and not folders:
         return 2
     tampered = {f: tampering(f, configs[f], args.tol) for f in folders}
     for f, problems in tampered.items():
@@ -185,7 +189,7 @@ def main(argv=None) -> int:
     if any(tampered.values()) and not robots:
         print(f"verify: {sum(map(bool, tampered.values()))} run folders disagree with themselves; none verified",
               file=sys.stderr)
-        return 1
+        return 2 if refused else 1
     if not robots:
         print(f"verify: no finished robot runs below {args.dir}", file=sys.stderr)
         return 2
@@ -208,7 +212,7 @@ def main(argv=None) -> int:
           f"{int(collides.sum())} feasible bests collide (full link geometry), "
           f"{int(bad.sum())} disagree with their best.json, {n_tampered} run folders disagree with themselves; "
           f"table in {out}")
-    return 1 if bad.any() or n_tampered else 0
+    return 2 if refused else 1 if bad.any() or n_tampered else 0
 
 
 if __name__ == "__main__":
