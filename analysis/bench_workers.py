@@ -57,7 +57,7 @@ def main() -> None:
         pool.close()
     s, p = statistics.median(serial), statistics.median(parallel)
     print(json.dumps({"overrides": args.overrides, "batch": args.batch, "workers": args.workers,
-                      "serial_s": round(s, 4), "pool_s": round(p, 4), "speedup": round(s / p, 3),
+                      "serial_s": round(s, 6), "pool_s": round(p, 6), "speedup": round(s / p, 3),
                       "identical": bool(same), "machine": f"{platform.machine()}, {os.cpu_count()} cores, "
                                                           f"Python {platform.python_version()}"}))
 
