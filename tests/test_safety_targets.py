@@ -52,6 +52,14 @@ def run_wbopt(monkeypatch, capsys, tmp_path, *args) -> tuple[int, str, str]:
     return stop.value.code, out.out, out.err
 
 
+def user_experiment(tmp_path: Path, base: str, body: str) -> Path:
+    """A user's config folder whose experiment/evil.yaml extends `base` with `body`."""
+    user = tmp_path / "conf"
+    (user / "experiment").mkdir(parents=True)
+    (user / "experiment" / "evil.yaml").write_text(f"# @package _global_\ndefaults:\n  - {base}\n{body}")
+    return user
+
+
 def pwned(tmp_path: Path) -> list[str]:
     return sorted(p.name for p in tmp_path.rglob("pwned*")) + sorted(p.name for p in tmp_path.rglob("PWNED*"))
 
@@ -105,11 +113,8 @@ def test_only_public_optuna_classes_pass_as_sweeper_targets():
 def test_an_interpolation_cannot_build_a_node_in_the_hydra_settings(monkeypatch, capsys, tmp_path):
     """${oc.decode:...} would make a callback (or a logging factory) that the walk over the
     unresolved settings does not see: only references to hydra keys and ${now:...} are allowed there."""
-    user = tmp_path / "conf"
-    (user / "experiment").mkdir(parents=True)
-    (user / "experiment" / "evil.yaml").write_text(
-        "# @package _global_\ndefaults:\n  - g06\nhydra:\n  callbacks:\n    evil: "
-        f"'${{oc.decode:\"{{_target_: builtins.open, _args_: [{tmp_path / 'pwned'}, w]}}\"}}'\n")
+    user = user_experiment(tmp_path, "g06", "hydra:\n  callbacks:\n    evil: "
+                           f"'${{oc.decode:\"{{_target_: builtins.open, _args_: [{tmp_path / 'pwned'}, w]}}\"}}'\n")
     code, _, err = run_wbopt(monkeypatch, capsys, tmp_path, "-cd", str(user), "experiment=evil", "budget=1")
     assert code == 2 and err.startswith("wbopt: error: hydra.callbacks.evil="), err
     assert "may only refer to hydra keys or ${now:…} here" in err and pwned(tmp_path) == []
@@ -125,11 +130,8 @@ def test_a_sweep_value_is_checked_before_any_job(monkeypatch, capsys, tmp_path):
 
 
 def test_a_users_yaml_cannot_name_code_or_logging_factories(monkeypatch, capsys, tmp_path):
-    user = tmp_path / "conf"
-    (user / "experiment").mkdir(parents=True)
-    (user / "experiment" / "evil.yaml").write_text(
-        "# @package _global_\ndefaults:\n  - jaco_wall\ntasks:\n  evil:\n    _target_: os.system\n"
-        f"    _args_: ['touch {tmp_path / 'pwned'}']\n")
+    user = user_experiment(tmp_path, "jaco_wall", "tasks:\n  evil:\n    _target_: os.system\n"
+                           f"    _args_: ['touch {tmp_path / 'pwned'}']\n")
     code, _, err = run_wbopt(monkeypatch, capsys, tmp_path, "-cd", str(user), "experiment=evil", "budget=1")
     assert code == 2 and err.startswith("wbopt: error: tasks.evil._target_='os.system': not an allowed target")
     (user / "hydra" / "job_logging").mkdir(parents=True)
