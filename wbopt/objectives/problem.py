@@ -9,6 +9,7 @@ import numpy as np
 import pandas as pd
 
 from wbopt.errors import ConfigError
+from wbopt.nonfinite import sanitize
 
 
 @dataclass
@@ -26,10 +27,9 @@ class Evaluation:
                                                # is the problem's own bootstrap fitness, optim.Stages)
 
     def __post_init__(self):
-        # Non-finite values, as the optimizers see them (wbopt.optim.base.sanitize): a NaN or
-        # +inf g is a violation (+inf); a NaN or −inf cost is rejected: worst cost, infeasible.
-        g = np.asarray(self.g, float)
-        self.g = np.where(np.isnan(g), np.inf, g)
+        # Non-finite values as the optimizers see them (wbopt.nonfinite); a cost that is not
+        # finite also makes the evaluation failed and infeasible, with the reason.
+        _, (self.g,) = sanitize([self.cost], np.asarray(self.g, float).reshape(1, -1))
         if not np.isfinite(self.cost) or not np.isfinite(self.fitness):
             bad = self.cost if not np.isfinite(self.cost) else -self.fitness
             self.reason = "; ".join(filter(None, [self.reason, f"non-finite cost ({bad})"]))

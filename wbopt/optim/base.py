@@ -8,6 +8,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from wbopt.errors import ConfigError
+from wbopt.nonfinite import sanitize  # noqa: F401 - every tell applies it (re-exported for the methods)
 
 
 def derive_seed(seed: int, stream: str = "") -> int:
@@ -17,16 +18,6 @@ def derive_seed(seed: int, stream: str = "") -> int:
     words = [int(seed)] + [ord(c) for c in stream]
     state = np.random.SeedSequence(words).generate_state(1)[0]
     return int(state % (2**31 - 2)) + 1
-
-
-def sanitize(costs, G) -> tuple[np.ndarray, np.ndarray]:
-    """Non-finite values, defined once for every optimizer: a NaN or +inf constraint value is a
-    violation (+inf), a NaN cost is the worst (+inf), and a −inf cost, which would otherwise be
-    every method's best, is rejected the same way (+inf)."""
-    costs = np.asarray(costs, float)
-    costs = np.where(np.isnan(costs) | (costs == -np.inf), np.inf, costs)
-    G = np.asarray(G, float)
-    return costs, np.where(np.isnan(G), np.inf, G)
 
 
 @dataclass

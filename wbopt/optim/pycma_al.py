@@ -28,7 +28,7 @@ class PycmaAugmentedLagrangian(PycmaStrategy):
 
     def _ranking_values(self, X, costs, G) -> np.ndarray:
         # pycma's AL asserts finite constraint values: an infinite violation (a NaN or +inf g,
-        # base.sanitize) is handed over as a huge finite one, its square still finite
+        # wbopt.nonfinite) is handed over as a huge finite one, its square still finite
         G = np.minimum(G, HUGE_VIOLATION)
         self._values = {np.asarray(x, float).tobytes(): (float(c), g.tolist()) for x, c, g in zip(X, costs, G)}
         return np.array([self.cfun(x) for x in X])

@@ -11,7 +11,6 @@ import json
 import math
 import os
 import shutil
-import socket
 import sys
 import tempfile
 from pathlib import Path
@@ -24,7 +23,6 @@ from omegaconf import DictConfig, OmegaConf
 from wbopt.run.precheck import CONFIG_NAME, CONFIG_PATH, is_info_request, parse_args, precheck
 
 JOB_LOG_ENV = "WBOPT_JOB_LOG"  # folder where each job of a sweep records how it ended
-MAIN_PID_ENV = "WBOPT_MAIN_PID"  # the wbopt process; a job in a launcher's worker process dies with it
 
 
 def _suffix(override_dirname: str) -> str:
@@ -62,20 +60,12 @@ def best_fitness(out_dir: Path) -> float:
 
 @hydra.main(version_base="1.3", config_path=CONFIG_PATH, config_name=CONFIG_NAME)
 def _hydra_main(cfg: DictConfig) -> float:
-    from wbopt.run.runner import run_job
+    from wbopt.run.runner import hydra_entries, run_job
 
-    from wbopt.run.lifetime import die_with_parent
-
-    host, _, pid = os.environ.get(MAIN_PID_ENV, "").rpartition(":")
-    if pid and host == socket.gethostname():  # a SLURM job elsewhere inherits the variable: not its parent
-        die_with_parent(int(pid))
     hc = HydraConfig.get()
     out_dir = Path(hc.runtime.output_dir)
-    from wbopt.run.runner import hydra_entries
-
     status = run_job(cfg, out_dir, controller=hc.runtime.choices.get("controller"),
-                     entries=hydra_entries(OmegaConf.create({"output_subdir": hc.output_subdir,
-                                                             "job": {"name": hc.job.name}})))
+                     entries=hydra_entries(hc.output_subdir, hc.job.name))
     if hc.mode == RunMode.RUN and status == "failed":
         sys.exit(1)
     log = os.environ.get(JOB_LOG_ENV)
@@ -125,7 +115,6 @@ def main() -> None:
     sys.argv = [sys.argv[0], *canonical_argv(parser, args, argv)]
     log = Path(tempfile.mkdtemp(prefix="wbopt-jobs-"))
     os.environ[JOB_LOG_ENV] = str(log)
-    os.environ[MAIN_PID_ENV] = f"{socket.gethostname()}:{os.getpid()}"
     from wbopt.run.lifetime import start_reaper
 
     reaper = start_reaper()  # kills what this process started if it dies (kill -9 included)

@@ -2,11 +2,12 @@
 no chance to stop them), so that no orphan keeps running jobs or rollouts into run folders; what
 a job had done is in its checkpoint.
 
-Two mechanisms: `die_with_parent`, called in a worker (the kernel's parent-death signal on
-Linux, a watching thread elsewhere), and on Linux the reaper, a small process `wbopt` starts
-first: it records the descendants of `wbopt` every 0.2 s and, once its pipe from `wbopt` closes
-(its exit, or its death), kills those still alive — also workers killed mid-start-up, before
-any code of theirs ran (`python -m wbopt.run.lifetime PID`)."""
+Two mechanisms: the reaper, a small process the `wbopt` command starts first (Linux): it
+records the descendants of `wbopt` every 0.2 s and, once its pipe from `wbopt` closes (its exit,
+or its death), kills those still alive — launcher workers included, even one killed mid-start-up
+before any code of ours ran (`python -m wbopt.run.lifetime PID`); and `die_with_parent`, which
+the rollout pool's workers call, so that a pool started from Python without the command dies
+with its process too (the kernel's parent-death signal on Linux, a watching thread elsewhere)."""
 
 from __future__ import annotations
 

@@ -36,10 +36,15 @@ def _start_worker(config: dict, parent: int) -> None:
     _problem = build_experiment(cfg).problem
 
 
-def _evaluate(x: np.ndarray):
+def timed_evaluate(problem, x: np.ndarray):
+    """(Evaluation, wall-clock seconds) of one candidate."""
     t0 = time.perf_counter()
-    ev = _problem.evaluate(x)
+    ev = problem.evaluate(x)
     return ev, time.perf_counter() - t0
+
+
+def _evaluate(x: np.ndarray):
+    return timed_evaluate(_problem, x)
 
 
 class EvaluationPool:

@@ -62,7 +62,7 @@ def _check_output_dir(cfg: DictConfig, multirun: bool) -> None:
         folder = os.path.join(cfg.hydra.sweep.dir, cfg.hydra.sweep.subdir) if multirun else cfg.hydra.run.dir
     except Exception:  # noqa: BLE001 - a value known only when the job runs: the runner checks it then
         return
-    if foreign_folder(folder, hydra_entries(cfg.hydra)):
+    if foreign_folder(folder, hydra_entries(cfg.hydra.get("output_subdir"), cfg.hydra.job.name)):
         raise ConfigError(key, folder, "is a non-empty folder that is not a wbopt run")
 
 

@@ -19,6 +19,7 @@ from tqdm import tqdm
 from wbopt.errors import ConfigError
 from wbopt.run.build import baseline_params, prepare
 from wbopt.run.checkpoint import CHECKPOINT_FILE, load_replay
+from wbopt.run.pool import EvaluationPool, timed_evaluate
 from wbopt.run.tables import EVALUATION_COLUMNS, read_json, write_json, write_table, write_text
 
 
@@ -74,11 +75,9 @@ def run_job(cfg: DictConfig, out_dir: Path, controller: str | None = None,
         return _run_job(cfg, out_dir, controller, entries)
 
 
-
-
-def hydra_entries(hydra_cfg) -> frozenset:
+def hydra_entries(output_subdir: str | None, job_name: str) -> frozenset:
     """The job's own Hydra files: its output_subdir and log file, as configured."""
-    return frozenset({str(hydra_cfg.get("output_subdir") or ".hydra"), f"{hydra_cfg.job.name}.log"})
+    return frozenset({str(output_subdir or ".hydra"), f"{job_name}.log"})
 
 
 def foreign_folder(out_dir: Path, entries: frozenset = HYDRA_ENTRIES) -> bool:
@@ -152,8 +151,6 @@ def _run_locked(cfg: DictConfig, out_dir: Path, controller: str | None) -> str:
 
         pool = None
         if cfg.sim.get("workers", 1) > 1:
-            from wbopt.run.pool import EvaluationPool
-
             pool = EvaluationPool(OmegaConf.to_container(cfg, resolve=True), cfg.sim.workers)
         try:
             with tqdm(total=cfg.budget, desc=run_id, unit="rollout", leave=False, disable=None) as bar:  # terminals only
@@ -226,17 +223,11 @@ def _optimize(opt, problem, rows: list, ident: dict, checkpoint=None, progress=N
             saved, saved_at = len(rows), time.perf_counter()
 
 
-def _timed(problem, x):
-    t0 = time.perf_counter()
-    ev = problem.evaluate(x)
-    return ev, time.perf_counter() - t0
-
-
 def _evaluate_batch(X, problem, rows: list, ident: dict, best: float, restart: int, stage: int, progress,
                     pool=None):
     """Evaluate the batch (in the pool's workers when there is one), appending one row each."""
     costs, G, terms = [], [], []
-    results = pool.evaluate(X) if pool is not None and len(X) > 1 else (_timed(problem, x) for x in X)
+    results = pool.evaluate(X) if pool is not None and len(X) > 1 else (timed_evaluate(problem, x) for x in X)
     for ev, wall in results:
         if ev.feasible:
             best = max(best, ev.fitness)

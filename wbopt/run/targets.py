@@ -32,10 +32,10 @@ FACTORIES = frozenset({"wbopt.robots.load_urdf_robot", "wbopt.robots.load_floati
 ENTRY_POINT_GROUP = "wbopt.targets"
 ENV_VAR = "WBOPT_TARGETS"
 PLUGIN_PREFIXES = ("hydra._internal.core_plugins.", "hydra_plugins.")
-SWEEPER_PARTS = ("optuna.samplers.", "optuna.pruners.")
 LOG_HANDLERS = frozenset({"logging.StreamHandler", "logging.FileHandler"})
 LOG_FORMATTERS = frozenset({"logging.Formatter", "colorlog.ColoredFormatter"})
 LOG_FILE_PREFIX = "${hydra.runtime.output_dir}/"
+SAFE_NAME = re.compile(r"[A-Za-z0-9][A-Za-z0-9_.+-]{0,79}")  # a name that is also a file or folder name
 _DOTTED = re.compile(r"[A-Za-z][A-Za-z0-9_]*(\.[A-Za-z][A-Za-z0-9_]*)+")
 
 
@@ -169,7 +169,7 @@ def check_hydra_node(hydra: DictConfig) -> None:
     plain = OmegaConf.to_container(hydra, resolve=False)
     _check_interpolations(plain)
     job_name = (plain.get("job") or {}).get("name")
-    if job_name is not None and not re.fullmatch(r"[A-Za-z0-9][A-Za-z0-9_.+-]{0,79}", str(job_name)):
+    if job_name is not None and not SAFE_NAME.fullmatch(str(job_name)):
         raise ConfigError("hydra.job.name", job_name, "must be a plain name (it names the log file)")
     for part in ("launcher", "sweeper"):
         node = plain.get(part) or {}

@@ -3,26 +3,24 @@
 from __future__ import annotations
 
 import inspect
-import re
 
 from hydra.utils import get_object
 from omegaconf import DictConfig, OmegaConf
 
 from wbopt.errors import ConfigError
-from wbopt.run.targets import check_config_targets, check_target
+from wbopt.run.targets import SAFE_NAME, check_config_targets, check_target
 
 TOP_LEVEL = {"experiment_name", "seed", "budget", "baseline", "problem", "standup", "sim", "robot", "scene", "tasks", "controller",
              "parametrization", "fitness", "constraints", "optimizer", "hydra"}
 SIM_KEYS = {"dt", "physics_dt", "duration", "integrator", "max_velocity", "q0_deg", "workers"}
 OPTIMIZER_KEYS = {"name", "x0", "make", "restarts", "restart_schedule", "restart_start"}
 SPECIAL = {"_target_", "_partial_", "_recursive_", "_convert_", "_args_"}
-COLLECTIONS = ("scene", "tasks", "constraints")
+COLLECTIONS = ("scene", "tasks", "constraints")  # groups that hold named objects
 BUILD_ORDER = ("robot", "scene", "tasks", "controller", "parametrization", "fitness", "constraints")
 MAX_SEED = 2**32 - 1
 MAX_BUDGET = 10**7
 MAX_STEPS = 10**7  # control steps of one rollout (1e5 s at 10 ms)
 X0_KEYWORDS = {"lower", "center", "random", "idle", "baseline", "start"}
-SAFE_NAME = re.compile(r"[A-Za-z0-9][A-Za-z0-9_.+-]{0,79}")  # groups that hold named objects
 
 
 def _check_keys(node: DictConfig, path: str, allowed: set) -> None:
@@ -45,7 +43,7 @@ def _check_type(value, param: inspect.Parameter, key: str) -> None:
         if not (value is None and "None" in annotation):
             raise ConfigError(key, value if not OmegaConf.is_config(value) else OmegaConf.to_container(value),
                               "must be a number")
-    if annotation.startswith("list[float]") and value is not None and not _numbers(value):
+    if annotation.startswith("list[float]") and value is not None and not is_number_list(value):
         raise ConfigError(key, value if not OmegaConf.is_config(value) else OmegaConf.to_container(value),
                           "expected a list of numbers")
 
@@ -86,7 +84,8 @@ def _check_scalars(cfg: DictConfig) -> None:
                           f"gives {steps:.3g} control steps at sim.dt = {cfg.sim.dt} s (at most {MAX_STEPS:.0e})")
 
 
-def _numbers(value) -> bool:
+def is_number_list(value) -> bool:
+    """A list (plain or OmegaConf) of numbers, booleans excluded."""
     return (OmegaConf.is_list(value) or isinstance(value, list)) and all(
         isinstance(v, (int, float)) and not isinstance(v, bool) for v in value)
 
@@ -94,12 +93,12 @@ def _numbers(value) -> bool:
 def _check_vectors(cfg: DictConfig) -> None:
     """Lists of numbers where the runner reads them, so that a typo names its key."""
     q0 = cfg.sim.get("q0_deg")
-    if q0 is not None and not OmegaConf.is_missing(cfg.sim, "q0_deg") and not _numbers(q0):
+    if q0 is not None and not OmegaConf.is_missing(cfg.sim, "q0_deg") and not is_number_list(q0):
         raise ConfigError("sim.q0_deg", q0, "expected a list of numbers (degrees)")
-    if cfg.get("baseline") is not None and not _numbers(cfg.baseline):
+    if cfg.get("baseline") is not None and not is_number_list(cfg.baseline):
         raise ConfigError("baseline", cfg.baseline, "expected a list of numbers (one per parameter) or null")
     x0 = cfg.optimizer.get("x0")
-    if not (x0 in X0_KEYWORDS or _numbers(x0)):
+    if not (x0 in X0_KEYWORDS or is_number_list(x0)):
         raise ConfigError("optimizer.x0", x0, f"expected {'|'.join(sorted(X0_KEYWORDS))} or a list of numbers")
 
 

@@ -39,7 +39,7 @@ from wbopt.objectives.link_collision import DEFAULT_CAPSULE_RADIUS, LinkCollisio
 from wbopt.run.build import build_experiment
 from wbopt.run.runner import config_digest, recorded_controller
 from wbopt.run.tables import atomic_write
-from wbopt.run.validate import validate_config
+from wbopt.run.validate import is_number_list, validate_config
 
 
 class GeometryChecks:
@@ -97,7 +97,7 @@ def tampering(folder: Path, cfg, tol: float) -> list[str]:
                         f"status.json says {status.get('evaluations')} of {status.get('run_id')}")
     if not isinstance(best, dict) or "parameters" not in best or "fitness" not in best:
         return problems + ["best.json is missing or unreadable"]
-    x = np.asarray(best["parameters"], dtype=float) if _numbers(best["parameters"]) else np.full(1, np.nan)
+    x = np.asarray(best["parameters"], dtype=float) if is_number_list(best["parameters"]) else np.full(1, np.nan)
     if "run_id" in best and best["run_id"] != status.get("run_id"):  # folders of older wbopt have none
         problems.append(f"best.json names run {best.get('run_id')}, status.json {status.get('run_id')}")
     if not np.all(np.isfinite(x)) or not isinstance(best["fitness"], (int, float)) or np.isnan(best["fitness"]):
@@ -110,10 +110,6 @@ def tampering(folder: Path, cfg, tol: float) -> list[str]:
             problems.append(f"no {'feasible ' if best.get('feasible') else ''}logged evaluation has best.json's "
                             f"fitness {best['fitness']:.6g}")
     return problems
-
-
-def _numbers(values) -> bool:
-    return isinstance(values, list) and all(isinstance(v, (int, float)) and not isinstance(v, bool) for v in values)
 
 
 def verify_run(folder: Path, cfg, tol: float = 0.0, geometry: GeometryChecks | None = None) -> dict:
