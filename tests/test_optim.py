@@ -26,8 +26,9 @@ def run(opt, fun=sphere_with_halfspace, check=None):
     return opt.result
 
 
-def make(name, x0, seed=3, budget=3000, **kw):
+def make(name, x0, seed=3, budget=None, **kw):
     cls = REGISTRY[name].cls
+    budget = REGISTRY[name].test_budget if budget is None else budget
     if cls is CMAESDeathPenalty:
         kw.setdefault("death_cost", 1e6)
     return cls(N, x0, 0.1, (LO, HI), seed, budget, **kw)
@@ -204,7 +205,7 @@ def test_a_taken_name_is_refused():
                               "not mypkg.MyOptimizer")
     with pytest.raises(ConfigError) as err:
         REGISTRY.method("handtuned")
-    assert str(err.value).startswith("method='handtuned': expected one of ['bootstrap_cca', 'cca', 'cmaes'")
+    assert str(err.value).startswith("method='handtuned': expected one of ['bocma', 'bootstrap_cca', 'cbo', 'cca'")
 
 
 def test_cca_feasibility_cost_weight_leaves_the_infeasible_region_at_better_points():

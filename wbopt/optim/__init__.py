@@ -1,10 +1,13 @@
 """Ask/tell optimizers (pycma's contract) for constrained black boxes."""
 
 from wbopt.optim.base import OptimResult, Optimizer, derive_seed
+from wbopt.optim.bocma import BOCMA
 from wbopt.optim.bootstrap_cca import BootstrapCCA
+from wbopt.optim.cbo import ConstrainedBO
 from wbopt.optim.cca import OnePlusOneCCA
 from wbopt.optim.cmaes_death import CMAESDeathPenalty
 from wbopt.optim.cmaes_penalty import CMAESAdaptivePenalty, CMAESVanillaPenalty
+from wbopt.optim.cobyqa import COBYQABaseline
 from wbopt.optim.oneplusone import OnePlusOneCMA
 from wbopt.optim.pycma_al import PycmaAugmentedLagrangian
 from wbopt.optim.restarts import Restarts
@@ -29,8 +32,13 @@ REGISTRY.register("oneplusone", OnePlusOneCMA, halfspace_tolerance=2e-3)
 REGISTRY.register("slsqp", SLSQPBaseline, deterministic=True, halfspace_tolerance=1e-6)
 REGISTRY.register("pycma_al", PycmaAugmentedLagrangian, halfspace_tolerance=1e-6)
 REGISTRY.register("bootstrap_cca", BootstrapCCA, halfspace_tolerance=1e-6)
+REGISTRY.register("cobyqa", COBYQABaseline, deterministic=True, halfspace_tolerance=1e-6)
+# Model-based: GPs updated every evaluation, so the tests give them 150, not 3000, evaluations
+# (measured on the half-space sphere at 150: cbo f − f* = 0.031, bocma 0.13).
+REGISTRY.register("cbo", ConstrainedBO, halfspace_tolerance=0.1, test_budget=150)
+REGISTRY.register("bocma", BOCMA, halfspace_tolerance=0.4, test_budget=150)
 REGISTRY.register("handtuned", SingleEvaluation, baseline=True, deterministic=True)
 
-__all__ = ["REGISTRY", "BootstrapCCA", "Stage", "Stages", "OptimizerEntry", "OptimizerRegistry", "CMAESAdaptivePenalty", "CMAESDeathPenalty", "CMAESVanillaPenalty", "MinimizeResult",
+__all__ = ["REGISTRY", "BOCMA", "BootstrapCCA", "COBYQABaseline", "ConstrainedBO", "Stage", "Stages", "OptimizerEntry", "OptimizerRegistry", "CMAESAdaptivePenalty", "CMAESDeathPenalty", "CMAESVanillaPenalty", "MinimizeResult",
            "OnePlusOneCCA", "OnePlusOneCMA", "OptimResult", "Optimizer", "PycmaAugmentedLagrangian",
            "Restarts", "SLSQPBaseline", "SingleEvaluation", "derive_seed", "minimize"]

@@ -19,6 +19,7 @@ class OptimizerEntry:
     baseline: bool = False           # evaluates a given point; not a search method
     deterministic: bool = False      # no random draws: the seed changes nothing
     halfspace_tolerance: float = 0.0  # f − f* allowed on the 10-D sphere with an active half-space (tests)
+    test_budget: int = 3000           # evaluations the tests give it on the analytic problems
 
     @property
     def target(self) -> str:

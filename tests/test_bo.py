@@ -1,0 +1,193 @@
+"""The GP layer against scikit-learn, the acquisitions against closed forms, the maximizer on
+known maxima, cbo and cobyqa on known optima, and bocma's state machine (thesis §3.7)."""
+
+import numpy as np
+import pytest
+from scipy.integrate import quad
+from scipy.special import log_ndtr
+from scipy.stats import norm
+
+from wbopt.errors import ConfigError
+from wbopt.optim import BOCMA, COBYQABaseline, ConstrainedBO, minimize
+from wbopt.optim.acquisition import Region, log_cv, log_eci, log_ei, log_h, log_mcd, log_pf, log_pi, maximize
+from wbopt.optim.gp import GaussianProcess
+from wbopt.optim.problems import PROBLEMS
+
+sklearn_gp = pytest.importorskip("sklearn.gaussian_process")
+kernels = pytest.importorskip("sklearn.gaussian_process.kernels")
+
+
+def data(k=40, n=3, seed=0):
+    rng = np.random.default_rng(seed)
+    X = rng.uniform(-2, 3, (k, n))
+    return X, np.sin(X @ np.array([1.0, 2.0, 0.5])[:n]) + X[:, 0] ** 2, rng
+
+
+def test_gp_predictions_and_likelihood_equal_scikit_learn():
+    X, y, rng = data()
+    gp = GaussianProcess([-2.0] * 3, [3.0] * 3)
+    gp.theta = np.log([0.4, 0.7, 1.3, 1.7, 1e-4])  # ℓ (unit-box widths), signal, noise
+    gp.fit(X, y[:, None], optimize=False)
+    reference = sklearn_gp.GaussianProcessRegressor(
+        kernels.ConstantKernel(1.7) * kernels.Matern([0.4, 0.7, 1.3], nu=2.5), alpha=1e-4, optimizer=None,
+        normalize_y=True).fit((X + 2) / 5, y)
+    Xq = rng.uniform(-2, 3, (9, 3))
+    mu, sd = gp.predict(Xq)
+    mu_ref, sd_ref = reference.predict((Xq + 2) / 5, return_std=True)
+    np.testing.assert_allclose(mu[:, 0], mu_ref, atol=1e-10)
+    np.testing.assert_allclose(sd[:, 0], sd_ref, atol=1e-10)
+    assert gp.log_marginal_likelihood() == pytest.approx(reference.log_marginal_likelihood_value_, abs=1e-8)
+
+
+def test_gp_likelihood_gradient_equals_finite_differences_and_the_fit_raises_it():
+    X, y, _ = data()
+    Y = np.column_stack([y, np.cos(X[:, 1])])  # two columns, one shared kernel
+    gp = GaussianProcess([-2.0] * 3, [3.0] * 3).fit(X, Y, optimize=False)
+    gp.theta = np.log([0.4, 0.7, 1.3, 1.7, 1e-3])
+    value, grad = gp.log_marginal_likelihood(gradient=True)
+    e = 1e-6
+    fd = [(gp.log_marginal_likelihood(gp.theta + e * d) - gp.log_marginal_likelihood(gp.theta - e * d)) / (2 * e)
+          for d in np.eye(5)]
+    np.testing.assert_allclose(grad, fd, rtol=1e-5, atol=1e-5)
+    gp.fit(X, Y, optimize=True)
+    assert gp.log_marginal_likelihood() > value + 1.0
+
+
+def test_gp_interpolates_and_survives_non_finite_outputs():
+    X, y, _ = data(k=20)
+    y[3] = np.inf  # a failed rollout: read as the column's worst finite value
+    gp = GaussianProcess([-2.0] * 3, [3.0] * 3).fit(X, y[:, None])
+    mu, sd = gp.predict(X)
+    finite = np.isfinite(y)
+    assert np.all(np.isfinite(mu)) and np.all(sd >= 0)
+    np.testing.assert_allclose(mu[finite, 0], y[finite], atol=2e-2 * np.ptp(y[finite]))
+    assert mu[3, 0] == pytest.approx(y[finite].max(), rel=5e-2)
+
+
+def test_expected_improvement_is_the_closed_form_and_stable_far_in_the_tail():
+    mu, sd, best = np.array([0.3, 1.0, -2.0]), np.array([0.5, 0.2, 1.5]), 0.5
+    z = (best - mu) / sd
+    ei = (best - mu) * norm.cdf(z) + sd * norm.pdf(z)  # Jones et al. 1998
+    np.testing.assert_allclose(np.exp(log_ei(mu, sd, best)), ei, rtol=1e-12)
+    # h(z) = zΦ(z) + φ(z) = ∫_{-∞}^z Φ(t) dt, integrated scaled by φ(z) so that nothing underflows
+    for z in (-0.5, -1.5, -6.0, -12.0, -40.0, -300.0):
+        scaled, _ = quad(lambda s: np.exp(log_ndtr(z - s) - norm.logpdf(z)), 0, np.inf, epsabs=0, epsrel=1e-12)
+        assert log_h(np.array([z]))[0] == pytest.approx(norm.logpdf(z) + np.log(scaled), rel=1e-9, abs=1e-9)
+    np.testing.assert_allclose(np.exp(log_pi(mu, sd, best)), norm.cdf((best - mu) / sd), rtol=1e-12)
+
+
+def test_constrained_acquisitions_are_their_products():
+    mu, sd = np.array([0.0, 1.0]), np.array([1.0, 2.0])
+    mu_g, sd_g = np.array([[-1.0, 0.5], [0.2, -0.3]]), np.array([[0.5, 1.0], [1.0, 0.1]])
+    pf = norm.cdf(-mu_g / sd_g).prod(axis=1)  # Eq. 3.79
+    np.testing.assert_allclose(np.exp(log_pf(mu_g, sd_g)), pf, rtol=1e-12)
+    np.testing.assert_allclose(np.exp(log_eci(mu, sd, 0.5, mu_g, sd_g)), pf * np.exp(log_ei(mu, sd, 0.5)), rtol=1e-12)
+    np.testing.assert_allclose(np.exp(log_cv(sd, mu_g, sd_g)), pf * sd, rtol=1e-12)  # Eq. 3.90
+    X, particles = np.array([[0.0, 0.0], [3.0, 4.0]]), [np.array([0.0, 0.0]), np.array([3.0, 0.0])]
+    np.testing.assert_allclose(np.exp(log_mcd(X, particles, mu_g, sd_g)), pf * np.array([3.0, 9.0]), rtol=1e-12)
+    assert log_pf(np.zeros((2, 0)), np.zeros((2, 0))).tolist() == [0.0, 0.0]  # no modelled constraint
+
+
+def test_maximizer_finds_known_maxima_in_the_box_and_in_a_rotated_box():
+    rng = np.random.default_rng(1)
+    c = np.array([0.3, -1.2, 2.0])
+    x = maximize(lambda X: -np.sum((X - c) ** 2, axis=1), Region([-3.0] * 3, [3.0] * 3), rng)
+    np.testing.assert_allclose(x, c, atol=1e-4)
+    x = maximize(lambda X: X[:, 0], Region([-3.0] * 3, [3.0] * 3), rng)  # linear: on the bound
+    assert x[0] == 3.0
+    R = np.linalg.qr(rng.standard_normal((3, 3)))[0]
+    region = Region([-3.0] * 3, [3.0] * 3, center=np.zeros(3), rotation=R, half_widths=[0.5, 0.2, 0.1])
+    x = maximize(lambda X: X @ R.sum(axis=1), region, rng)  # Σ u_i: the rotated box's corner
+    np.testing.assert_allclose(x, R @ [0.5, 0.2, 0.1], atol=1e-6)
+
+
+def test_cbo_reaches_the_constrained_optimum_and_shares_its_design_with_bocma():
+    p = PROBLEMS["tr2"]
+    res = minimize(p, p.x0, method="cbo", budget=40, seed=2, bounds=(p.lower, p.upper))
+    assert res.feasible and res.f - p.f_star < 1e-2  # min ‖x‖² s.t. x1 + x2 ≥ 2: f* = 2
+    firsts = []
+    for cls in (ConstrainedBO, BOCMA):
+        opt = cls(2, p.x0, 0.1, (p.lower, p.upper), 2, 10, use_x0=False)
+        xs = [opt.ask()[0] for _ in range(1)]
+        firsts.append(xs[0])
+    np.testing.assert_array_equal(firsts[0], firsts[1])
+    opt = ConstrainedBO(2, p.x0, 0.1, (p.lower, p.upper), 2, 10)
+    np.testing.assert_array_equal(opt.ask()[0], p.x0)  # use_x0: the design starts at x0
+
+
+def test_model_based_methods_refuse_an_unbounded_box():
+    with pytest.raises(ConfigError, match=r"^optimizer.bounds='unbounded': a model-based method needs finite"):
+        ConstrainedBO(2, np.zeros(2), 0.1, None, 1, 10)
+
+
+def test_cobyqa_starts_at_x0_near_a_bound_and_reaches_g06():
+    p = PROBLEMS["g06"]  # x0 lies 1.6 from x1's lower bound (box width 87)
+    opt = COBYQABaseline(2, p.x0, 0.1, (p.lower, p.upper), 1, 300)
+    np.testing.assert_array_equal(opt.ask()[0], p.x0)
+    opt.close()
+    res = minimize(p, p.x0, method="cobyqa", budget=300, seed=1, bounds=(p.lower, p.upper))
+    assert res.feasible and (res.f - p.f_star) / abs(p.f_star) < 1e-6 and res.evaluations < 100
+
+
+# -- bocma's state machine (Fig. 3.15) -------------------------------------------------------------
+def run(opt, fun):
+    while not opt.stop():
+        X = opt.ask()
+        f, g = fun(X[0])
+        opt.tell(X, [f], [g])
+    return opt
+
+
+def sphere_in_halfspace(x):
+    return float(x @ x), np.array([1.0 - x[0]])
+
+
+def small_disk(x):  # feasible only within 0.3 of (2, 2): no point of a 5-point design hits it
+    return float(np.sum((x - 2.2) ** 2)), np.array([np.linalg.norm(x - 2.0) - 0.3])
+
+
+def test_bocma_deploys_from_initialization_then_optimizes_in_rounds():
+    opt = run(BOCMA(2, np.full(2, 3.0), 0.1, ([-5.0] * 2, [5.0] * 2), 1, 80, particles=2, steps_per_round=3), sphere_in_halfspace)
+    phases = [a for a in opt.actions]
+    assert phases[0] == ("initialization", "design") and opt.from_init
+    deploy = [a for ph, a in phases if ph == "deploy"]
+    assert set(deploy) <= {"global_cv"}
+    opt_actions = [a for ph, a in phases if ph == "optimization"]
+    k = len(opt.live)
+    assert opt_actions[: 3 * 2] == ["particle_step"] * 6 and opt_actions[6:8] == ["local_eci"] * 2
+    assert opt_actions[8] == "global_eci" and 1 <= k <= 2
+    assert opt.result.feasible and opt.result.cost < 1.05
+
+
+def test_bocma_bootstraps_when_the_feasible_region_is_narrow():
+    opt = run(BOCMA(2, np.full(2, -4.0), 0.1, ([-5.0] * 2, [5.0] * 2), 3, 150, bootstrap_after=4,
+                    bootstrap_bo_every=5, use_x0=True), small_disk)
+    phases = [ph for ph, _ in opt.actions]
+    i = phases.index("bootstrapping")
+    assert phases[5:i] == ["initialization"] * 4  # the design, then bootstrap_after CV steps
+    boot = [a for ph, a in opt.actions if ph == "bootstrapping"]
+    assert boot[:5] == ["bootstrap_step"] * 5 and boot[5] in ("global_pcs", "local_pcs")
+    deploy = [a for ph, a in opt.actions if ph == "deploy"]
+    assert not opt.from_init and deploy[:2] == ["bootstrap_step", "local_mcd"]
+    assert opt.result.feasible and np.linalg.norm(opt.result.x - 2.0) <= 0.3
+
+
+def test_bocma_death_rules_never_kill_the_last_particle_and_birth_adds_one():
+    opt = BOCMA(2, np.zeros(2), 0.1, ([-5.0] * 2, [5.0] * 2), 1, 100, particles=3, stagnation_limit=4,
+                death_distance=0.01)
+    opt._add_particle(np.array([1.0, 0.0]), 1.0, np.array([-1.0]))
+    opt._add_particle(np.array([1.0, 0.02]), 0.9, np.array([-1.0]))  # 0.002 apart in unit-box units
+    opt._prune()
+    assert len(opt.live) == 1 and opt.live[0].f == 0.9  # the worse of the close pair died
+    opt.live[0].stagnation = 99
+    opt._prune()
+    assert len(opt.live) == 1  # never the last one
+    opt.live[0].stagnation = 0
+    opt._add_particle(np.array([-3.0, 0.0]), 9.0, np.array([-1.0]))
+    opt.live[1].stagnation = 5
+    opt._prune()
+    assert [p.f for p in opt.live] == [0.9]  # stagnated beyond 4 steps: dead
+    opt.phase, opt._pending = "optimization", ("global_eci", None)
+    opt._design.clear()
+    opt.tell(np.array([[1.0, 0.5]]), [0.5], [[-1.0]])  # a feasible global sample better than every particle
+    assert sorted(p.f for p in opt.live) == [0.5, 0.9]

@@ -1,0 +1,131 @@
+"""Gaussian-process regression for the model-based optimizers (thesis §3.7.1, Eq. 3.44–3.50).
+
+One Matérn-5/2 kernel with one length scale per input (ARD) is shared by every output
+column, so one Cholesky factor of K serves the objective or all the constraints at once;
+its hyperparameters are fitted by type-II maximum likelihood (the log marginal likelihood
+summed over the columns, with its analytic gradient, L-BFGS-B in log space, warm-started
+from the previous fit). Inputs are scaled to the unit box, each output column to zero mean
+and unit variance; non-finite outputs (failed rollouts) are replaced by the column's largest
+finite value, so they read as "bad" without breaking the fit.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from scipy.linalg import cho_solve, cholesky, solve_triangular
+from scipy.optimize import minimize as scipy_minimize
+
+SQRT5 = np.sqrt(5.0)
+# log-space bounds of (length scales in unit-box widths, signal variance, noise variance)
+LENGTH_BOUNDS = (np.log(1e-2), np.log(1e2))
+SIGNAL_BOUNDS = (np.log(1e-2), np.log(1e2))
+NOISE_BOUNDS = (np.log(1e-8), np.log(1e-1))
+
+
+def matern52(X1: np.ndarray, X2: np.ndarray, lengths: np.ndarray, signal: float) -> np.ndarray:
+    """k(x, x') = s (1 + √5 r + 5r²/3) exp(−√5 r), r the length-scaled distance."""
+    D = (X1[:, None, :] - X2[None, :, :]) / lengths
+    r = np.sqrt(np.maximum(np.einsum("ijk,ijk->ij", D, D), 0.0))
+    return signal * (1 + SQRT5 * r + 5.0 / 3.0 * r**2) * np.exp(-SQRT5 * r)
+
+
+def finite_columns(Y: np.ndarray) -> np.ndarray:
+    """Y with each column's non-finite entries set to its largest finite value (0 if none)."""
+    Y = np.array(Y, dtype=float)
+    for j in range(Y.shape[1]):
+        bad = ~np.isfinite(Y[:, j])
+        if bad.any():
+            good = Y[~bad, j]
+            Y[bad, j] = good.max() if good.size else 0.0
+    return Y
+
+
+class GaussianProcess:
+    """Zero-mean GP on standardized outputs; `fit` then `predict` (means and standard deviations)."""
+
+    def __init__(self, lower, upper, noise: float = 1e-6):
+        self.lower, self.upper = np.asarray(lower, float), np.asarray(upper, float)
+        self.width = self.upper - self.lower
+        n = self.lower.size
+        self.theta = np.concatenate([np.full(n, np.log(0.3)), [0.0, np.log(noise)]])  # log(ℓ, s, noise)
+        self.X = np.zeros((0, n))
+
+    # -- hyperparameters -----------------------------------------------------------------
+    @property
+    def lengths(self) -> np.ndarray:
+        return np.exp(self.theta[:-2])
+
+    @property
+    def signal(self) -> float:
+        return float(np.exp(self.theta[-2]))
+
+    @property
+    def noise(self) -> float:
+        return float(np.exp(self.theta[-1]))
+
+    def unit(self, X) -> np.ndarray:
+        return (np.atleast_2d(np.asarray(X, float)) - self.lower) / self.width
+
+    def log_marginal_likelihood(self, theta=None, gradient: bool = False):
+        """Σ over columns of log p(y_j | X, θ) for the standardized outputs (and dθ of it)."""
+        theta = self.theta if theta is None else np.asarray(theta, float)
+        U, Y = self.U, self.Ys
+        k, p = Y.shape
+        lengths, signal, noise = np.exp(theta[:-2]), np.exp(theta[-2]), np.exp(theta[-1])
+        K = matern52(U, U, lengths, signal) + noise * np.eye(k)
+        try:
+            L = cholesky(K, lower=True)
+        except np.linalg.LinAlgError:
+            return (-np.inf, np.zeros_like(theta)) if gradient else -np.inf
+        alpha = cho_solve((L, True), Y)
+        value = -0.5 * np.sum(Y * alpha) - p * np.sum(np.log(np.diag(L))) - 0.5 * k * p * np.log(2 * np.pi)
+        if not gradient:
+            return value
+        W = alpha @ alpha.T - p * cho_solve((L, True), np.eye(k))  # dlogp/dθ = ½ tr(W dK/dθ)
+        D2 = (U[:, None, :] - U[None, :, :]) ** 2 / lengths**2  # (k, k, n)
+        r = np.sqrt(D2.sum(axis=2))
+        common = signal * 5.0 / 3.0 * (1 + SQRT5 * r) * np.exp(-SQRT5 * r)  # dk/dlogℓ_d = common·Δ_d²/ℓ_d²
+        grad = np.empty_like(theta)
+        grad[:-2] = 0.5 * np.einsum("ij,ijd->d", W * common, D2)
+        grad[-2] = 0.5 * np.sum(W * (K - noise * np.eye(k)))
+        grad[-1] = 0.5 * noise * np.trace(W)
+        return value, grad
+
+    # -- fitting and prediction ----------------------------------------------------------
+    def fit(self, X, Y, optimize: bool = True) -> "GaussianProcess":
+        """Condition on (X (k, n), Y (k, p)); `optimize`: refit the hyperparameters by ML-II."""
+        self.X = np.atleast_2d(np.asarray(X, float))
+        Y = finite_columns(np.asarray(Y, float).reshape(len(self.X), -1))
+        self.mean, self.scale = Y.mean(axis=0), Y.std(axis=0)
+        self.scale[self.scale <= 1e-12] = 1.0
+        self.U, self.Ys = self.unit(self.X), (Y - self.mean) / self.scale
+        if optimize and len(self.X) > 1:
+            n = self.X.shape[1]
+            bounds = [LENGTH_BOUNDS] * n + [SIGNAL_BOUNDS, NOISE_BOUNDS]
+            res = scipy_minimize(lambda t: tuple(-v for v in self.log_marginal_likelihood(t, True)),
+                                 np.clip(self.theta, *np.array(bounds).T), jac=True, method="L-BFGS-B",
+                                 bounds=bounds, options={"maxiter": 100})
+            if np.isfinite(res.fun):
+                self.theta = res.x
+        self._factor()
+        return self
+
+    def _factor(self) -> None:
+        K = matern52(self.U, self.U, self.lengths, self.signal)
+        jitter = self.noise
+        for _ in range(8):  # a nearly singular K (duplicate points) gets more jitter, not a crash
+            try:
+                self.L = cholesky(K + jitter * np.eye(len(K)), lower=True)
+                break
+            except np.linalg.LinAlgError:
+                jitter *= 10
+        self.alpha = cho_solve((self.L, True), self.Ys)
+
+    def predict(self, Xq) -> tuple[np.ndarray, np.ndarray]:
+        """Predictive means and standard deviations (q, p) in the outputs' units (Eq. 3.49–3.50)."""
+        Uq = self.unit(Xq)
+        Kq = matern52(Uq, self.U, self.lengths, self.signal)
+        mu = Kq @ self.alpha
+        V = solve_triangular(self.L, Kq.T, lower=True)
+        var = np.maximum(self.signal - np.einsum("ij,ij->j", V, V), 1e-12)
+        return mu * self.scale + self.mean, np.sqrt(var)[:, None] * self.scale

@@ -1,0 +1,98 @@
+"""The evaluated points and the GP models of the objective and of the constraints built on them.
+
+Two GPs: one for the cost, one (one shared kernel, one Cholesky) for the constraint columns
+that were ever violated: a constraint never seen above 0 contributes P(g ≤ 0) ≈ 1 and would
+only dominate the shared kernel's fit (the robot problems have 30–80 mostly inactive ones).
+Hyperparameters are refitted every `refit_every` new points and kept in between; above
+`max_points` the models use the `max_points` points nearest to the incumbent, so one model
+update stays cheap however long the run.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from wbopt.optim.gp import GaussianProcess
+
+
+class Surrogate:
+    def __init__(self, lower, upper, refit_every: int = 10, max_points: int = 300):
+        self.lower, self.upper = np.asarray(lower, float), np.asarray(upper, float)
+        self.refit_every, self.max_points = int(refit_every), int(max_points)
+        self.X = np.zeros((0, self.lower.size))
+        self.costs = np.zeros(0)
+        self.G: np.ndarray | None = None
+        self.f_model = GaussianProcess(self.lower, self.upper)
+        self.g_model = GaussianProcess(self.lower, self.upper)
+        self._fitted_at = -np.inf
+        self.columns = np.zeros(0, dtype=int)
+
+    def add(self, X, costs, G) -> None:
+        G = np.asarray(G, float).reshape(len(costs), -1)
+        self.X = np.vstack([self.X, np.atleast_2d(X)])
+        self.costs = np.concatenate([self.costs, np.asarray(costs, float)])
+        self.G = G if self.G is None else np.vstack([self.G, G])
+
+    @property
+    def violation(self) -> np.ndarray:
+        """Σ_j max(0, g_j) of every point (+inf where a value was non-finite)."""
+        return np.sum(np.maximum(self.G, 0.0), axis=1)
+
+    @property
+    def feasible(self) -> np.ndarray:
+        return np.all(self.G <= 0, axis=1) & np.isfinite(self.costs)
+
+    def incumbent(self) -> int:
+        """Index of the best feasible point, else of the least violating one."""
+        if self.feasible.any():
+            return int(np.flatnonzero(self.feasible)[np.argmin(self.costs[self.feasible])])
+        return int(np.argmin(self.violation))
+
+    def best_cost(self) -> float:
+        return float(self.costs[self.feasible].min()) if self.feasible.any() else np.inf
+
+    def _subset(self) -> np.ndarray:
+        if len(self.X) <= self.max_points:
+            return np.arange(len(self.X))
+        d = np.linalg.norm((self.X - self.X[self.incumbent()]) / (self.upper - self.lower), axis=1)
+        return np.sort(np.argsort(d, kind="stable")[: self.max_points])
+
+    def update(self) -> None:
+        """Condition both models on the points; ML-II refit when `refit_every` points came since."""
+        refit = len(self.X) - self._fitted_at >= self.refit_every
+        if refit:
+            self._fitted_at = len(self.X)
+        idx = self._subset()
+        self.columns = np.flatnonzero(np.any(self.G > 0, axis=0))
+        self.f_model.fit(self.X[idx], self.costs[idx, None], optimize=refit)
+        if self.columns.size:
+            self.g_model.fit(self.X[idx], self.G[np.ix_(idx, self.columns)], optimize=refit)
+
+    def predict(self, Xq, near: np.ndarray | None = None):
+        """(μ_f, σ_f (q,), μ_g, σ_g (q, m')) at Xq; `near`: indices of the points a local model uses
+        (with the global models' hyperparameters)."""
+        f_model, g_model = self.f_model, self.g_model
+        if near is not None:
+            f_model = _conditioned(self.f_model, self.X[near], self.costs[near, None])
+            if self.columns.size:
+                g_model = _conditioned(self.g_model, self.X[near], self.G[np.ix_(near, self.columns)])
+        mu, sd = f_model.predict(Xq)
+        if self.columns.size:
+            mu_g, sd_g = g_model.predict(Xq)
+        else:
+            mu_g = sd_g = np.zeros((len(np.atleast_2d(Xq)), 0))
+        return mu[:, 0], sd[:, 0], mu_g, sd_g
+
+    def near(self, center, radius: float, min_points: int) -> np.ndarray:
+        """Indices of the points within `radius` of `center` (Eq. 3.86), at least the nearest `min_points`."""
+        d = np.linalg.norm(self.X - center, axis=1)
+        inside = np.flatnonzero(d <= radius)
+        if inside.size >= min(min_points, len(d)):
+            return inside
+        return np.sort(np.argsort(d, kind="stable")[:min_points])
+
+
+def _conditioned(model: GaussianProcess, X, Y) -> GaussianProcess:
+    local = GaussianProcess(model.lower, model.upper)
+    local.theta = model.theta.copy()
+    return local.fit(X, Y, optimize=False)
