@@ -191,3 +191,26 @@ def test_bocma_death_rules_never_kill_the_last_particle_and_birth_adds_one():
     opt._design.clear()
     opt.tell(np.array([[1.0, 0.5]]), [0.5], [[-1.0]])  # a feasible global sample better than every particle
     assert sorted(p.f for p in opt.live) == [0.5, 0.9]
+
+
+def test_study_382_reports_targets_infeasible_share_and_method_time(tmp_path):
+    import subprocess
+    import sys
+    from pathlib import Path
+
+    import pandas as pd
+
+    root = Path(__file__).resolve().parents[1]
+    sweep = tmp_path / "study"
+    res = subprocess.run([sys.executable, "-m", "wbopt.run.app", "-m", "experiment=hb", "optimizer=cobyqa,cbo", "seed=1",
+                          "budget=25", f"hydra.sweep.dir={sweep}"], capture_output=True, text=True, timeout=600)
+    assert res.returncode == 0, res.stderr[-2000:]
+    res = subprocess.run([sys.executable, str(root / "analysis" / "study_382.py"), str(sweep), "--out", str(tmp_path)],
+                         capture_output=True, text=True, timeout=300)
+    assert res.returncode == 0, res.stderr[-2000:]
+    s = pd.read_csv(tmp_path / "study_382.csv").set_index("method")
+    # COBYQA from hb's start is within 1e-2·|f*| after 15 evaluations (measured, 10 seeds: always 15)
+    assert s.loc["cobyqa", "reached_0.01"] == 1.0 and s.loc["cobyqa", "evals_0.01_median"] <= 25
+    assert (s["infeasible_frac_median"].between(0, 1)).all() and (s["method_s_median"] > 0).all()
+    assert s.loc["cbo", "method_s_median"] > s.loc["cobyqa", "method_s_median"]  # the GP is the expensive part
+    assert (tmp_path / "study_382.png").stat().st_size > 0 and "### hb" in (tmp_path / "study_382.md").read_text()

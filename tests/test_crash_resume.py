@@ -11,6 +11,7 @@ from pathlib import Path
 
 import numpy as np
 import pandas as pd
+from wbopt.run.tables import TIMING_COLUMNS
 
 ARGS = ["-m", "experiment=jaco_wall", "budget=300", "sim.duration=0.2", "seed=1,2"]
 JOBLIB = ["hydra/launcher=joblib", "hydra.launcher.n_jobs=2"]
@@ -36,7 +37,7 @@ def alive(pid: int) -> bool:
 
 
 def tables(root: Path) -> dict:
-    return {p.parent.name: pd.read_parquet(p).drop(columns="wall_time_s")
+    return {p.parent.name: pd.read_parquet(p).drop(columns=TIMING_COLUMNS)
             for p in sorted(root.rglob("evaluations.parquet"))}
 
 

@@ -90,3 +90,14 @@ def test_seeds_beyond_32_bits_are_refused_not_folded_onto_small_ones():
     assert derive_seed(1) != derive_seed(2) and derive_seed(2**32 - 1) > 0
     with pytest.raises(ConfigError, match=r"^seed=4294967297: must be an integer in \[0, 4294967295\]$"):
         derive_seed(2**32 + 1)  # would share seed 1's streams if its high bits were dropped
+
+
+@pytest.mark.parametrize("argv,message", [
+    (["experiment=hb", "optimizer=cbo", "optimizer.make.use_x0=maybe"], "optimizer.make.use_x0='maybe': must be true or false"),
+    (["experiment=hb", "optimizer=bocma", "optimizer.make.particles=abc"], "optimizer.make.particles='abc': must be a number"),
+    (["experiment=hb", "optimizer=cobyqa", "optimizer.make.initial_radius=wide"],
+     "optimizer.make.initial_radius='wide': must be a number"),
+])
+def test_the_model_based_optimizers_arguments_are_typed(argv, message):
+    _, args = parse_args(argv)
+    assert precheck(args, argv) == message

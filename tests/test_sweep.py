@@ -11,6 +11,7 @@ import pandas as pd
 import pytest
 
 from wbopt.run.tables import EVALUATION_COLUMNS
+from wbopt.run.tables import TIMING_COLUMNS
 
 ROOT = Path(__file__).resolve().parents[1]
 # CI runs a small budget; set WBOPT_E2E_BUDGET / WBOPT_E2E_DURATION for a longer run.
@@ -85,8 +86,8 @@ def test_run_folders_and_schema(two_sweeps):
 def test_same_config_and_seed_give_identical_tables(two_sweeps):
     a, b = two_sweeps
     for da, db in zip(run_dirs(a), run_dirs(b)):
-        ta = pd.read_parquet(da / "evaluations.parquet").drop(columns="wall_time_s")
-        tb = pd.read_parquet(db / "evaluations.parquet").drop(columns="wall_time_s")
+        ta = pd.read_parquet(da / "evaluations.parquet").drop(columns=TIMING_COLUMNS)
+        tb = pd.read_parquet(db / "evaluations.parquet").drop(columns=TIMING_COLUMNS)
         pd.testing.assert_frame_equal(ta, tb)
         assert (da / "constraints.csv").read_text() == (db / "constraints.csv").read_text()
     seeds = {pd.read_parquet(d / "evaluations.parquet")["run_id"].iloc[0] for d in run_dirs(a)}
@@ -187,7 +188,7 @@ def test_a_killed_run_resumes_mid_run_with_the_tables_of_an_uninterrupted_one(tm
     monkeypatch.setattr(RolloutProblem, "evaluate", lambda self, x: counting(self, x))
     assert runner.run_job(compose_config(overrides), tmp_path / "killed") == "done"
     assert calls["n"] == 80 - logged + 1  # + the hand-tuned baseline's evaluation
-    whole, resumed = (pd.read_parquet(tmp_path / d / "evaluations.parquet").drop(columns="wall_time_s")
+    whole, resumed = (pd.read_parquet(tmp_path / d / "evaluations.parquet").drop(columns=TIMING_COLUMNS)
                       for d in ("whole", "killed"))
     pd.testing.assert_frame_equal(whole, resumed)
     for name in ("best.json", "constraints.csv"):

@@ -69,10 +69,12 @@ class GaussianProcess:
     def log_marginal_likelihood(self, theta=None, gradient: bool = False):
         """Σ over columns of log p(y_j | X, θ) for the standardized outputs (and dθ of it)."""
         theta = self.theta if theta is None else np.asarray(theta, float)
-        U, Y = self.U, self.Ys
+        Y = self.Ys
         k, p = Y.shape
         lengths, signal, noise = np.exp(theta[:-2]), np.exp(theta[-2]), np.exp(theta[-1])
-        K = matern52(U, U, lengths, signal) + noise * np.eye(k)
+        D2 = self._sq / lengths**2  # (k, k, n): Δ_d²/ℓ_d²
+        r = np.sqrt(D2.sum(axis=2))
+        K = signal * (1 + SQRT5 * r + 5.0 / 3.0 * r**2) * np.exp(-SQRT5 * r) + noise * np.eye(k)
         try:
             L = cholesky(K, lower=True)
         except np.linalg.LinAlgError:
@@ -82,8 +84,6 @@ class GaussianProcess:
         if not gradient:
             return value
         W = alpha @ alpha.T - p * cho_solve((L, True), np.eye(k))  # dlogp/dθ = ½ tr(W dK/dθ)
-        D2 = (U[:, None, :] - U[None, :, :]) ** 2 / lengths**2  # (k, k, n)
-        r = np.sqrt(D2.sum(axis=2))
         common = signal * 5.0 / 3.0 * (1 + SQRT5 * r) * np.exp(-SQRT5 * r)  # dk/dlogℓ_d = common·Δ_d²/ℓ_d²
         grad = np.empty_like(theta)
         grad[:-2] = 0.5 * np.einsum("ij,ijd->d", W * common, D2)
@@ -99,12 +99,13 @@ class GaussianProcess:
         self.mean, self.scale = Y.mean(axis=0), Y.std(axis=0)
         self.scale[self.scale <= 1e-12] = 1.0
         self.U, self.Ys = self.unit(self.X), (Y - self.mean) / self.scale
+        self._sq = (self.U[:, None, :] - self.U[None, :, :]) ** 2  # squared differences, for the likelihood
         if optimize and len(self.X) > 1:
             n = self.X.shape[1]
             bounds = [LENGTH_BOUNDS] * n + [SIGNAL_BOUNDS, NOISE_BOUNDS]
             res = scipy_minimize(lambda t: tuple(-v for v in self.log_marginal_likelihood(t, True)),
                                  np.clip(self.theta, *np.array(bounds).T), jac=True, method="L-BFGS-B",
-                                 bounds=bounds, options={"maxiter": 100})
+                                 bounds=bounds, options={"maxiter": 50})  # warm-started: a few steps suffice
             if np.isfinite(res.fun):
                 self.theta = res.x
         self._factor()

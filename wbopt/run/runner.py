@@ -201,7 +201,9 @@ def _optimize(opt, problem, rows: list, ident: dict, checkpoint=None, progress=N
 
     best, told, saved, saved_at = -np.inf, EvaluationLog(), 0, -np.inf
     while not opt.stop():
+        started = time.perf_counter()
         X = np.atleast_2d(opt.ask())
+        asked_s = time.perf_counter() - started  # the method's own time (GP fits, acquisitions), not the rollouts'
         restart, stage = opt.restart, opt.stage  # of the restart and stage that asked this batch
         logged = replay.take(len(rows), X) if replay is not None else None
         if logged is not None:
@@ -213,10 +215,14 @@ def _optimize(opt, problem, rows: list, ident: dict, checkpoint=None, progress=N
         else:
             replay = None  # the run has left the logged path (or never had one): simulate from here
             costs, G, terms, best = _evaluate_batch(X, problem, rows, ident, best, restart, stage, progress, pool)
+        started = time.perf_counter()
         opt.tell(X, np.asarray(costs), np.asarray(G), terms)
+        method_s = (asked_s + time.perf_counter() - started) / max(len(X), 1)
         told.add(X, costs, G, terms)
         for row in rows[len(rows) - len(X):]:  # the method's own current solution after this batch
             row["incumbent_violation"] = opt.incumbent_violation
+            if logged is None:
+                row["optimizer_time_s"] = method_s
         if (checkpoint is not None and logged is None and len(rows) - saved >= CHECKPOINT_EVERY
                 and time.perf_counter() - saved_at >= CHECKPOINT_SECONDS):
             checkpoint(rows, told)

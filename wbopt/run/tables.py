@@ -11,6 +11,7 @@ import pandas as pd
 
 EVALUATION_COLUMNS = ["run_id", "experiment", "controller", "method", "seed", "eval", "fitness", "cost", "max_violation",
                       "feasible", "best_fitness", "wall_time_s"]
+TIMING_COLUMNS = ["wall_time_s", "optimizer_time_s"]  # seconds per evaluation: rollout, and the method's ask + tell
 
 
 def atomic_write(path: Path, write) -> None:

@@ -35,14 +35,19 @@ NUMBER_TYPES = {"float", "int", "float | None", "int | None"}
 
 
 def _check_type(value, param: inspect.Parameter, key: str) -> None:
-    """A number where the constructor takes one (its annotation or numeric default), a list of
-    numbers where it takes `list[float]`: so that a typo names its key, not the constructor."""
+    """A number where the constructor takes one (its annotation or numeric default), a boolean
+    where it takes one, a list of numbers where it takes `list[float]`: so that a typo names its
+    key, not the constructor."""
     annotation, default = str(param.annotation), param.default
     numeric = annotation in NUMBER_TYPES or (isinstance(default, (int, float)) and not isinstance(default, bool))
     if numeric and (isinstance(value, (str, bool)) or OmegaConf.is_config(value)):
         if not (value is None and "None" in annotation):
             raise ConfigError(key, value if not OmegaConf.is_config(value) else OmegaConf.to_container(value),
                               "must be a number")
+    flag = annotation == "bool" or isinstance(default, bool)
+    if flag and not isinstance(value, bool) and not (value is None and "None" in annotation):
+        raise ConfigError(key, value if not OmegaConf.is_config(value) else OmegaConf.to_container(value),
+                          "must be true or false")
     if annotation.startswith("list[float]") and value is not None and not is_number_list(value):
         raise ConfigError(key, value if not OmegaConf.is_config(value) else OmegaConf.to_container(value),
                           "expected a list of numbers")

@@ -1,0 +1,72 @@
+"""Benchmark: the model-based methods' own time per evaluation with `points` evaluated points in
+`n` dimensions (the issue's bar: ≤ 1 s at 300 points in 15-D).
+
+    python analysis/bench_gp.py [--n 15] [--points 300] [--evals 30] [--constraints 4]
+
+Each method is told `points` uniform random points of a sphere with `constraints` linear
+constraints (some violated), then timed over the next `evals` asks + tells: the ML-II refit
+every `refit_every` points included. Prints one JSON line per method (median and maximum
+seconds per evaluation, and the refit share), and the machine.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import os
+import platform
+import statistics
+import time
+
+import numpy as np
+from threadpoolctl import threadpool_limits
+
+from wbopt.optim import BOCMA, ConstrainedBO
+
+
+def problem(X, W):
+    return np.sum(X**2, axis=1), X @ W - 0.5  # g_j = w_j·x − 0.5 ≤ 0
+
+
+def seconds_per_evaluation(cls, n: int, points: int, evals: int, m: int, seed: int, **kw) -> list[float]:
+    rng = np.random.default_rng(seed)
+    W = rng.standard_normal((n, m)) / np.sqrt(n)
+    lo, hi = np.full(n, -1.0), np.full(n, 1.0)
+    opt = cls(n, np.zeros(n), 0.1, (lo, hi), seed, points + evals, initial_points=1, **kw)
+    X = rng.uniform(lo, hi, (points, n))
+    X[0] = opt.ask()[0]  # the design's one point
+    opt.tell(X[:1], *problem(X[:1], W))
+    for x in X[1:]:  # the warm-up history, told as if the method had asked it
+        f, g = problem(x[None], W)
+        opt.surrogate.add(x[None], f, g)
+        opt.evaluations += 1
+    times = []
+    for _ in range(evals):
+        t0 = time.perf_counter()
+        Xa = opt.ask()
+        asked = time.perf_counter() - t0
+        f, g = problem(Xa, W)
+        t0 = time.perf_counter()
+        opt.tell(Xa, f, g)
+        times.append(asked + time.perf_counter() - t0)
+    return times
+
+
+def main() -> None:
+    ap = argparse.ArgumentParser()
+    ap.add_argument("--n", type=int, default=15)
+    ap.add_argument("--points", type=int, default=300)
+    ap.add_argument("--evals", type=int, default=30)
+    ap.add_argument("--constraints", type=int, default=4)
+    args = ap.parse_args()
+    print(json.dumps({"machine": f"{platform.machine()}, {os.cpu_count()} cores, Python {platform.python_version()}"}))
+    threadpool_limits(1)  # as the runner does
+    for name, cls, kw in [("cbo", ConstrainedBO, {}), ("bocma, initialization (global CV steps)", BOCMA, {})]:
+        t = seconds_per_evaluation(cls, args.n, args.points, args.evals, args.constraints, 1, **kw)
+        print(json.dumps({"method": name, "n": args.n, "points": args.points, "evals": args.evals,
+                          "median_s": round(statistics.median(t), 4), "max_s": round(max(t), 4),
+                          "mean_s": round(statistics.fmean(t), 4)}))
+
+
+if __name__ == "__main__":
+    main()
