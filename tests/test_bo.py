@@ -14,6 +14,16 @@ from wbopt.optim.gp import GaussianProcess
 from wbopt.optim.problems import PROBLEMS
 
 sklearn_gp = pytest.importorskip("sklearn.gaussian_process")
+
+
+@pytest.fixture(autouse=True)
+def one_blas_thread():
+    """As the runner: small GP algebra is faster on one BLAS thread than on two contending ones."""
+    from threadpoolctl import threadpool_limits
+
+    with threadpool_limits(limits=1):
+        yield
+
 kernels = pytest.importorskip("sklearn.gaussian_process.kernels")
 
 
@@ -214,3 +224,24 @@ def test_study_382_reports_targets_infeasible_share_and_method_time(tmp_path):
     assert (s["infeasible_frac_median"].between(0, 1)).all() and (s["method_s_median"] > 0).all()
     assert s.loc["cbo", "method_s_median"] > s.loc["cobyqa", "method_s_median"]  # the GP is the expensive part
     assert (tmp_path / "study_382.png").stat().st_size > 0 and "### hb" in (tmp_path / "study_382.md").read_text()
+
+
+def test_cca_gp_spends_fewer_infeasible_rollouts_than_cca_and_its_incumbent_stays_feasible():
+    from wbopt.optim import OnePlusOneCCA, SurrogateScreenedCCA
+
+    p = PROBLEMS["hb"]
+    out = {}
+    for cls in (OnePlusOneCCA, SurrogateScreenedCCA):
+        opt = cls(p.dimension, p.x0, 0.1, (p.lower, p.upper), 1, 100)
+        infeasible = 0
+        while not opt.stop():
+            X = opt.ask()
+            f, g = p(X[0])
+            infeasible += bool(g.max() > 0)
+            opt.tell(X, [f], [g])
+            assert opt.incumbent[2]  # the parent is never infeasible (hb's start is feasible)
+        out[cls.__name__] = (infeasible, (opt.result.cost - p.f_star) / abs(p.f_star), opt)
+    screened = out["SurrogateScreenedCCA"][2]
+    assert screened.screened > 0 and screened.eci_steps > 0
+    assert out["SurrogateScreenedCCA"][0] < out["OnePlusOneCCA"][0] / 2  # measured: 11 against 47
+    assert out["SurrogateScreenedCCA"][1] < 1e-5 < out["OnePlusOneCCA"][1]  # measured: 2.5e-7 against 2.7e-2

@@ -5,6 +5,7 @@ from wbopt.optim.bocma import BOCMA
 from wbopt.optim.bootstrap_cca import BootstrapCCA
 from wbopt.optim.cbo import ConstrainedBO
 from wbopt.optim.cca import OnePlusOneCCA
+from wbopt.optim.cca_gp import SurrogateScreenedCCA
 from wbopt.optim.cmaes_death import CMAESDeathPenalty
 from wbopt.optim.cmaes_penalty import CMAESAdaptivePenalty, CMAESVanillaPenalty
 from wbopt.optim.cobyqa import COBYQABaseline
@@ -34,11 +35,12 @@ REGISTRY.register("pycma_al", PycmaAugmentedLagrangian, halfspace_tolerance=1e-6
 REGISTRY.register("bootstrap_cca", BootstrapCCA, halfspace_tolerance=1e-6)
 REGISTRY.register("cobyqa", COBYQABaseline, deterministic=True, halfspace_tolerance=1e-6)
 # Model-based: GPs updated every evaluation, so the tests give them 150, not 3000, evaluations
-# (measured on the half-space sphere at 150: cbo f − f* = 0.031, bocma 0.13).
+# (measured on the half-space sphere at 150: cbo f − f* = 0.031, bocma 0.13, cca_gp 0.089).
 REGISTRY.register("cbo", ConstrainedBO, halfspace_tolerance=0.1, test_budget=150)
 REGISTRY.register("bocma", BOCMA, halfspace_tolerance=0.4, test_budget=150)
+REGISTRY.register("cca_gp", SurrogateScreenedCCA, halfspace_tolerance=0.3, test_budget=150)
 REGISTRY.register("handtuned", SingleEvaluation, baseline=True, deterministic=True)
 
 __all__ = ["REGISTRY", "BOCMA", "BootstrapCCA", "COBYQABaseline", "ConstrainedBO", "Stage", "Stages", "OptimizerEntry", "OptimizerRegistry", "CMAESAdaptivePenalty", "CMAESDeathPenalty", "CMAESVanillaPenalty", "MinimizeResult",
            "OnePlusOneCCA", "OnePlusOneCMA", "OptimResult", "Optimizer", "PycmaAugmentedLagrangian",
-           "Restarts", "SLSQPBaseline", "SingleEvaluation", "derive_seed", "minimize"]
+           "Restarts", "SLSQPBaseline", "SingleEvaluation", "SurrogateScreenedCCA", "derive_seed", "minimize"]
