@@ -21,7 +21,7 @@ import time
 import numpy as np
 from threadpoolctl import threadpool_limits
 
-from wbopt.optim import BOCMA, ConstrainedBO
+from wbopt.optim import BOCMA, ConstrainedBO, SurrogateScreenedCCA
 
 
 def problem(X, W):
@@ -32,9 +32,9 @@ def seconds_per_evaluation(cls, n: int, points: int, evals: int, m: int, seed: i
     rng = np.random.default_rng(seed)
     W = rng.standard_normal((n, m)) / np.sqrt(n)
     lo, hi = np.full(n, -1.0), np.full(n, 1.0)
-    opt = cls(n, np.zeros(n), 0.1, (lo, hi), seed, points + evals, initial_points=1, **kw)
+    opt = cls(n, np.zeros(n), 0.1, (lo, hi), seed, points + evals, **kw)
     X = rng.uniform(lo, hi, (points, n))
-    X[0] = opt.ask()[0]  # the design's one point
+    X[0] = opt.ask()[0]  # the method's first point (its start)
     opt.tell(X[:1], *problem(X[:1], W))
     for x in X[1:]:  # the warm-up history, told as if the method had asked it
         f, g = problem(x[None], W)
@@ -61,7 +61,9 @@ def main() -> None:
     args = ap.parse_args()
     print(json.dumps({"machine": f"{platform.machine()}, {os.cpu_count()} cores, Python {platform.python_version()}"}))
     threadpool_limits(1)  # as the runner does
-    for name, cls, kw in [("cbo", ConstrainedBO, {}), ("bocma, initialization (global CV steps)", BOCMA, {})]:
+    for name, cls, kw in [("cbo (an ECI step every evaluation)", ConstrainedBO, {"initial_points": 1}),
+                          ("bocma (its particle, local and global steps from there)", BOCMA, {"initial_points": 1}),
+                          ("cca_gp (screening, an ECI step every 10)", SurrogateScreenedCCA, {})]:
         t = seconds_per_evaluation(cls, args.n, args.points, args.evals, args.constraints, 1, **kw)
         print(json.dumps({"method": name, "n": args.n, "points": args.points, "evals": args.evals,
                           "median_s": round(statistics.median(t), 4), "max_s": round(max(t), 4),

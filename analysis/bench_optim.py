@@ -2,7 +2,7 @@
 
     python analysis/bench_optim.py [--n 15] [--evals 3000] [--repeats 5]
 
-Prints one JSON line per method: µs per evaluation spent in ask() + tell() (median of
+Prints one JSON line per method (the model-based ones are analysis/bench_gp.py's): µs per evaluation spent in ask() + tell() (median of
 `repeats` runs), the objective being a sphere with one linear constraint whose cost is
 not counted.
 """
@@ -42,6 +42,8 @@ def main() -> None:
     ap.add_argument("--repeats", type=int, default=5)
     args = ap.parse_args()
     for name in REGISTRY.methods():
+        if REGISTRY[name].model_based:  # seconds per ask at a few hundred points: analysis/bench_gp.py
+            continue
         runs = [overhead_us(REGISTRY[name].cls, args.n, args.evals, seed) for seed in range(1, args.repeats + 1)]
         print(json.dumps({"method": name, "n": args.n, "evaluations": args.evals,
                           "us_per_ask_tell": round(statistics.median(runs), 2)}))

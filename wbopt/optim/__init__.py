@@ -36,9 +36,9 @@ REGISTRY.register("bootstrap_cca", BootstrapCCA, halfspace_tolerance=1e-6)
 REGISTRY.register("cobyqa", COBYQABaseline, deterministic=True, halfspace_tolerance=1e-6)
 # Model-based: GPs updated every evaluation, so the tests give them 150, not 3000, evaluations
 # (measured on the half-space sphere at 150: cbo f − f* = 0.031, bocma 0.13, cca_gp 0.089).
-REGISTRY.register("cbo", ConstrainedBO, halfspace_tolerance=0.1, test_budget=150)
-REGISTRY.register("bocma", BOCMA, halfspace_tolerance=0.4, test_budget=150)
-REGISTRY.register("cca_gp", SurrogateScreenedCCA, halfspace_tolerance=0.3, test_budget=150)
+REGISTRY.register("cbo", ConstrainedBO, halfspace_tolerance=0.1, model_based=True)
+REGISTRY.register("bocma", BOCMA, halfspace_tolerance=0.4, model_based=True)
+REGISTRY.register("cca_gp", SurrogateScreenedCCA, halfspace_tolerance=0.3, model_based=True)
 REGISTRY.register("handtuned", SingleEvaluation, baseline=True, deterministic=True)
 
 __all__ = ["REGISTRY", "BOCMA", "BootstrapCCA", "COBYQABaseline", "ConstrainedBO", "Stage", "Stages", "OptimizerEntry", "OptimizerRegistry", "CMAESAdaptivePenalty", "CMAESDeathPenalty", "CMAESVanillaPenalty", "MinimizeResult",

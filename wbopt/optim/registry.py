@@ -19,7 +19,12 @@ class OptimizerEntry:
     baseline: bool = False           # evaluates a given point; not a search method
     deterministic: bool = False      # no random draws: the seed changes nothing
     halfspace_tolerance: float = 0.0  # f − f* allowed on the 10-D sphere with an active half-space (tests)
-    test_budget: int = 3000           # evaluations the tests give it on the analytic problems
+    model_based: bool = False        # fits GP models every few evaluations: seconds, not µs, per ask
+
+    @property
+    def test_budget(self) -> int:
+        """Evaluations the tests give it on the analytic problems."""
+        return 150 if self.model_based else 3000
 
     @property
     def target(self) -> str:

@@ -1,0 +1,95 @@
+"""Fewer rollouts for the same safe result (issue 14): model-based methods against cca on robot
+experiments, from run folders (tables only).
+
+    python analysis/surrogate_table.py DIR [--out OUT] [--reference cca] [--at 300]
+
+Per experiment × method × budget, over seeds: the best feasible φ after `at` rollouts and at the
+end (median), the rollouts until the best feasible φ reaches the reference method's median final
+φ at its largest budget (median over the runs that got there, and their share), the share of
+infeasible rollouts, whether every best is feasible, and the seconds per rollout (simulation and
+the method's own). Writes surrogate_table.csv and .md.
+"""
+
+from __future__ import annotations
+
+import argparse
+import sys
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+
+sys.path.insert(0, str(Path(__file__).resolve().parent))  # run as a script
+from common import finished_runs, markdown_section, quartiles, save_csv, save_text  # noqa: E402
+
+
+def load(root: Path, at: int) -> pd.DataFrame:
+    rows = []
+    for _, cfg, best, ev in finished_runs(root):
+        if "f_star" in best:
+            continue
+        curve = ev["best_fitness"].to_numpy()
+        rows.append({"experiment": ev["experiment"].iloc[0], "method": ev["method"].iloc[0], "budget": int(cfg["budget"]),
+                     "seed": int(ev["seed"].iloc[0]), "curve": curve,
+                     "phi_at": float(curve[min(at, len(curve)) - 1]), "phi_final": float(curve[-1]),
+                     "best_feasible": bool(best["feasible"]), "infeasible_frac": float(1 - ev["feasible"].mean()),
+                     "rollout_s": float(ev["wall_time_s"].mean()),
+                     "method_s": float(ev["optimizer_time_s"].mean()) if "optimizer_time_s" in ev else np.nan})
+    return pd.DataFrame(rows)
+
+
+def summarize(runs: pd.DataFrame, reference: str, at: int) -> pd.DataFrame:
+    out = []
+    for exp, e in runs.groupby("experiment"):
+        ref = e[e["method"] == reference]
+        target = float(ref[ref["budget"] == ref["budget"].max()]["phi_final"].median()) if len(ref) else np.nan
+        for (method, budget), g in e.groupby(["method", "budget"]):
+            reach = [float(np.flatnonzero(c >= target)[0] + 1) if np.any(c >= target) else np.nan for c in g["curve"]]
+            row = {"experiment": exp, "method": method, "budget": budget, "runs": len(g), "target_phi": target,
+                   "phi_at_median": quartiles(g["phi_at"])[1], "phi_final_median": quartiles(g["phi_final"])[1],
+                   "rollouts_to_target_median": quartiles(reach)[1], "reached": float(np.isfinite(reach).mean()),
+                   "infeasible_frac_median": quartiles(g["infeasible_frac"])[1],
+                   "all_best_feasible": bool(g["best_feasible"].all()),
+                   "rollout_s": quartiles(g["rollout_s"])[1], "method_s": quartiles(g["method_s"])[1]}
+            out.append(row)
+    return pd.DataFrame(out)
+
+
+def markdown(summary: pd.DataFrame, reference: str, at: int) -> str:
+    lines = []
+    for exp, g in summary.groupby("experiment"):
+        header = ["method", "budget", "runs", f"best φ at {at}", "best φ at the end",
+                  f"rollouts to {reference}'s median φ (runs reaching it)", "infeasible rollouts", "every best feasible",
+                  "s per rollout: simulation + method"]
+        rows = [[r["method"], str(r["budget"]), str(r["runs"]), f"{r['phi_at_median']:.4f}", f"{r['phi_final_median']:.4f}",
+                 (f"{r['rollouts_to_target_median']:.0f} ({r['reached']:.0%})" if r["reached"] > 0 else "never (0%)"),
+                 f"{r['infeasible_frac_median']:.0%}", "yes" if r["all_best_feasible"] else "no",
+                 f"{r['rollout_s']:.3f} + {r['method_s']:.3f}"] for _, r in g.iterrows()]
+        title = f"{exp} ({reference}'s median final φ at its largest budget: {g['target_phi'].iloc[0]:.4f})"
+        lines += markdown_section(title, header, rows)
+    return "\n".join(lines) + "\nmedians over seeds"
+
+
+def main(argv=None) -> int:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("dir", type=Path)
+    ap.add_argument("--out", type=Path, default=None)
+    ap.add_argument("--reference", default="cca")
+    ap.add_argument("--at", type=int, default=300)
+    args = ap.parse_args(argv)
+    out = args.out or args.dir
+    out.mkdir(parents=True, exist_ok=True)
+    runs = load(args.dir, args.at)
+    if runs.empty:
+        print(f"surrogate_table: no finished robot runs below {args.dir}", file=sys.stderr)
+        return 1
+    summary = summarize(runs, args.reference, args.at)
+    save_csv(summary, out / "surrogate_table.csv")
+    text = markdown(summary, args.reference, args.at)
+    save_text(text + "\n", out / "surrogate_table.md")
+    print(text)
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
