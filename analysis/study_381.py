@@ -54,24 +54,31 @@ def load(root: Path) -> tuple[pd.DataFrame, dict]:
     return pd.DataFrame(rows), curves
 
 
+def add_quartiles(row: dict, g: pd.DataFrame, metrics) -> dict:
+    """row with `<m>_median` and `<m>_iqr` of each metric m over the runs g."""
+    for m in metrics:
+        q25, q50, q75 = quartiles(g[m])
+        row.update({f"{m}_median": q50, f"{m}_iqr": q75 - q25})
+    return row
+
+
+def cell(r, m: str, fmt: str) -> str:
+    """'median (IQR)' of metric m in a summary row."""
+    return f"{r[m + '_median']:{fmt}} ({r[m + '_iqr']:{fmt}})"
+
+
 def summarize(runs: pd.DataFrame) -> pd.DataFrame:
     out = []
     for (prob, method), g in runs.groupby(["problem", "method"]):
         row = {"problem": prob, "method": method, "runs": len(g), "feasible_frac": g["feasible"].mean(),
                "f_star": g["f_star"].iloc[0]}
-        for m in ("m1", "m2", "m3", "m4"):
-            q25, q50, q75 = quartiles(g[m])
-            row.update({f"{m}_median": q50, f"{m}_iqr": q75 - q25})
-        out.append(row)
+        out.append(add_quartiles(row, g, ("m1", "m2", "m3", "m4")))
     return pd.DataFrame(out)
 
 
 def markdown(summary: pd.DataFrame) -> str:
     lines = []
     for prob, g in summary.groupby("problem"):
-        def cell(r, m, fmt):
-            return f"{r[m + '_median']:{fmt}} ({r[m + '_iqr']:{fmt}})"
-
         if prob in ROBOT_BENCHMARKS:  # Fig. 3.17, bottom row
             header = ["method", "runs", "m2 Σ violation", "m3 settling (evals)", "m4 best φ", "best feasible"]
             rows = [[r["method"], str(r["runs"]), cell(r, "m2", ".2g"), cell(r, "m3", ".0f"), cell(r, "m4", ".4f"),

@@ -19,8 +19,8 @@ import numpy as np
 import pandas as pd
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))  # run as a script
-from common import dir_and_out, finished_runs, markdown_section, quartiles, save_csv, save_text  # noqa: E402
-from study_381 import plot, settling_time  # noqa: E402
+from common import dir_and_out, finished_runs, markdown_section, save_csv, save_text  # noqa: E402
+from study_381 import add_quartiles, cell, plot, settling_time  # noqa: E402
 
 TARGETS = (1e-2, 1e-4)
 
@@ -59,11 +59,8 @@ METRICS = ["m1", "m2", "m3"] + [f"evals_{r:g}" for r in TARGETS] + ["infeasible_
 def summarize(runs: pd.DataFrame) -> pd.DataFrame:
     out = []
     for (prob, method), g in runs.groupby(["problem", "method"]):
-        row = {"problem": prob, "method": method, "runs": len(g), "f_star": g["f_star"].iloc[0],
-               "feasible_frac": g["feasible"].mean()}
-        for m in METRICS:
-            q25, q50, q75 = quartiles(g[m])
-            row.update({f"{m}_median": q50, f"{m}_iqr": q75 - q25})
+        row = add_quartiles({"problem": prob, "method": method, "runs": len(g), "f_star": g["f_star"].iloc[0],
+                             "feasible_frac": g["feasible"].mean()}, g, METRICS)
         for rel in TARGETS:
             row[f"reached_{rel:g}"] = float(np.isfinite(g[f"evals_{rel:g}"]).mean())
         out.append(row)

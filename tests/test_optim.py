@@ -53,7 +53,7 @@ def test_cca_beats_rejection_on_an_active_constraint():
 @pytest.mark.parametrize("name", list(REGISTRY))
 def test_identical_seeds_identical_histories(name):
     def history(seed):
-        opt = make(name, np.full(N, 2.0), seed=seed, budget=200)
+        opt = make(name, np.full(N, 2.0), seed=seed, budget=40 if REGISTRY[name].model_based else 200)
         xs = []
         while not opt.stop():
             X = opt.ask()

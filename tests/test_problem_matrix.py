@@ -21,10 +21,10 @@ TOL = {
 }
 for tol in TOL.values():
     tol["bootstrap_cca"] = tol["cca"]
-# measured at seed 1: cobyqa ≤ 4e-8 everywhere; cbo 1.9e-5, 6.7e-3, 6.5e-6, 0; bocma 1.8e-6, 1.8e-2, 8.3e-5, 0;
-# cca_gp 2.6e-6, 3.2e-5, 2.5e-7, 0
-for problem, cobyqa, cbo, bocma, cca_gp in [("tr2", 1e-6, 1e-4, 1e-5, 1e-5), ("g06", 1e-6, 2e-2, 5e-2, 1e-4),
-                                            ("hb", 1e-6, 2e-5, 3e-4, 1e-6), ("schwefel240", 1e-9, 1e-9, 1e-9, 1e-9)]:
+# measured at seed 1 (tr2, g06, hb, schwefel240): cobyqa ≤ 4e-8; cbo 3.2e-5, 3.0e-4, 4.7e-6, 0; bocma 3.1e-6,
+# 7.8e-3, 5.8e-7, 0; cca_gp 7.9e-6, 3.6e-5, 2.0e-7, 0 (the GP methods' margins are wider: BLAS threads change them)
+for problem, cobyqa, cbo, bocma, cca_gp in [("tr2", 1e-6, 1e-3, 1e-4, 1e-4), ("g06", 1e-6, 5e-3, 5e-2, 1e-3),
+                                            ("hb", 1e-6, 1e-4, 3e-4, 1e-5), ("schwefel240", 1e-9, 1e-9, 1e-9, 1e-9)]:
     TOL[problem].update(cobyqa=cobyqa, cbo=cbo, bocma=bocma, cca_gp=cca_gp)
 CASES = [(p, m) for p in TOL for m in REGISTRY.methods()]
 

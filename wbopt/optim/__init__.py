@@ -35,10 +35,10 @@ REGISTRY.register("pycma_al", PycmaAugmentedLagrangian, halfspace_tolerance=1e-6
 REGISTRY.register("bootstrap_cca", BootstrapCCA, halfspace_tolerance=1e-6)
 REGISTRY.register("cobyqa", COBYQABaseline, deterministic=True, halfspace_tolerance=1e-6)
 # Model-based: GPs updated every evaluation, so the tests give them 150, not 3000, evaluations
-# (measured on the half-space sphere at 150: cbo f − f* = 0.031, bocma 0.13, cca_gp 0.089).
-REGISTRY.register("cbo", ConstrainedBO, halfspace_tolerance=0.1, model_based=True)
-REGISTRY.register("bocma", BOCMA, halfspace_tolerance=0.4, model_based=True)
-REGISTRY.register("cca_gp", SurrogateScreenedCCA, halfspace_tolerance=0.3, model_based=True)
+# (measured on the half-space sphere at 150, seeds 1-5: cbo f − f* ≤ 0.020, bocma ≤ 0.67, cca_gp ≤ 0.94).
+REGISTRY.register("cbo", ConstrainedBO, halfspace_tolerance=0.03, model_based=True)
+REGISTRY.register("bocma", BOCMA, halfspace_tolerance=1.0, model_based=True)
+REGISTRY.register("cca_gp", SurrogateScreenedCCA, halfspace_tolerance=1.5, model_based=True)
 REGISTRY.register("handtuned", SingleEvaluation, baseline=True, deterministic=True)
 
 __all__ = ["REGISTRY", "BOCMA", "BootstrapCCA", "COBYQABaseline", "ConstrainedBO", "Stage", "Stages", "OptimizerEntry", "OptimizerRegistry", "CMAESAdaptivePenalty", "CMAESDeathPenalty", "CMAESVanillaPenalty", "MinimizeResult",

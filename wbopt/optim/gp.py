@@ -101,15 +101,42 @@ class GaussianProcess:
         self.U, self.Ys = self.unit(self.X), (Y - self.mean) / self.scale
         self._sq = (self.U[:, None, :] - self.U[None, :, :]) ** 2  # squared differences, for the likelihood
         if optimize and len(self.X) > 1:
-            n = self.X.shape[1]
-            bounds = [LENGTH_BOUNDS] * n + [SIGNAL_BOUNDS, NOISE_BOUNDS]
-            res = scipy_minimize(lambda t: tuple(-v for v in self.log_marginal_likelihood(t, True)),
-                                 np.clip(self.theta, *np.array(bounds).T), jac=True, method="L-BFGS-B",
-                                 bounds=bounds, options={"maxiter": 50})  # warm-started: a few steps suffice
-            if np.isfinite(res.fun):
-                self.theta = res.x
+            self.theta = self._fit_hyperparameters()
         self._factor()
         return self
+
+    def log_prior(self, theta, gradient: bool = False):
+        """Log-normal prior on the length scales (unit-box units), centred on √2 + ½ log n in log space,
+        s.d. √3 (Hvarfner et al. 2024): it keeps ML-II off the all-tiny-lengths white-noise fit that a
+        few points otherwise allow (seen: a 10-D cbo stuck for 130 evaluations at ℓ = 0.01)."""
+        n = len(theta) - 2
+        mu, var = np.sqrt(2) + 0.5 * np.log(n), 3.0
+        d = theta[:-2] - mu
+        value = -0.5 * float(d @ d) / var
+        if not gradient:
+            return value
+        grad = np.zeros_like(theta)
+        grad[:-2] = -d / var
+        return value, grad
+
+    def _fit_hyperparameters(self) -> np.ndarray:
+        """MAP-II from the previous θ and from the prior's centre; the better one is kept."""
+        n = self.X.shape[1]
+        bounds = [LENGTH_BOUNDS] * n + [SIGNAL_BOUNDS, NOISE_BOUNDS]
+
+        def loss(t):
+            v, g = self.log_marginal_likelihood(t, True)
+            pv, pg = self.log_prior(t, True)
+            return -(v + pv), -(g + pg)
+
+        centre = np.concatenate([np.full(n, np.sqrt(2) + 0.5 * np.log(n)), [0.0, np.log(1e-4)]])
+        best_theta, best = self.theta, np.inf
+        for start in (self.theta, centre):
+            res = scipy_minimize(loss, np.clip(start, *np.array(bounds).T), jac=True, method="L-BFGS-B",
+                                 bounds=bounds, options={"maxiter": 50})
+            if np.isfinite(res.fun) and res.fun < best:
+                best_theta, best = res.x, res.fun
+        return best_theta
 
     def _factor(self) -> None:
         K = matern52(self.U, self.U, self.lengths, self.signal)
