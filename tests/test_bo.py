@@ -139,6 +139,18 @@ def test_cobyqa_starts_at_x0_near_a_bound_and_reaches_g06():
     assert res.feasible and (res.f - p.f_star) / abs(p.f_star) < 1e-6 and res.evaluations < 100
 
 
+def test_a_second_open_cobyqa_run_is_refused_not_deadlocked():
+    p = PROBLEMS["hb"]
+    first = COBYQABaseline(5, p.x0, 0.1, (p.lower, p.upper), 1, 50)
+    first.ask()  # its thread now holds scipy's COBYQA lock, waiting for the evaluation
+    second = COBYQABaseline(5, p.x0, 0.1, (p.lower, p.upper), 1, 50)
+    with pytest.raises(RuntimeError, match="^cobyqa: another COBYQA run of this process is still open; close"):
+        second.ask()
+    first.close()
+    np.testing.assert_array_equal(second.ask()[0], p.x0)
+    second.close()
+
+
 # -- bocma's state machine (Fig. 3.15) -------------------------------------------------------------
 def run(opt, fun):
     while not opt.stop():

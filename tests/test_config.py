@@ -25,7 +25,10 @@ def test_every_preset_composes_and_instantiates(experiment, optimizer):
         assert str(err.value) == "baseline=None: this experiment has no hand-tuned profile"
         return
     exp, opt = prepare(cfg)
-    assert opt.ask().shape[1] == exp.problem.dimension
+    try:
+        assert opt.ask().shape[1] == exp.problem.dimension
+    finally:
+        opt.close()  # the scipy methods' threads (COBYQA's holds scipy's process-wide lock)
 
 
 CONTROLLERS = sorted(p.stem for p in (CONF / "controller").glob("*.yaml"))

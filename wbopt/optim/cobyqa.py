@@ -11,6 +11,7 @@ from __future__ import annotations
 
 import numpy as np
 from scipy.optimize import Bounds, NonlinearConstraint
+from scipy.optimize import _cobyqa_py
 from scipy.optimize import minimize as scipy_minimize
 
 from wbopt.errors import ConfigError
@@ -27,6 +28,13 @@ class COBYQABaseline(ScipyBridge):
         # COBYQA scales its radii with the variables: x is handed to it in box-width units
         self.initial_radius, self.final_radius = radius, float(final_radius)
         self.margin = float(margin)  # as SLSQP's: scipy sees g + margin ≤ 0, so a converged point is feasible
+
+    def ask(self) -> np.ndarray:
+        # scipy holds one process-wide lock for a whole COBYQA run: a second run started while an
+        # unclosed one waits for its evaluation would wait forever (seen in the tests)
+        if self._thread is None and _cobyqa_py.COBYQA_LOCK.locked():
+            raise RuntimeError("cobyqa: another COBYQA run of this process is still open; close() it first")
+        return super().ask()
 
     def _radius(self, v: np.ndarray, lower: np.ndarray, upper: np.ndarray) -> float:
         """COBYQA moves a start closer than its radius to a bound onto the bound: the radius is cut
