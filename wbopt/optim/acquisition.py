@@ -14,7 +14,7 @@ from __future__ import annotations
 import numpy as np
 from scipy.optimize import minimize as scipy_minimize
 from scipy.special import erfcx, log_ndtr, ndtr
-from scipy.stats import qmc
+from scipy.stats import chi2, qmc
 
 LOG_SQRT_2PI = 0.5 * np.log(2 * np.pi)
 
@@ -84,6 +84,16 @@ class Region:
         if self.center is None:
             return np.clip(U, self.lower, self.upper)
         return np.clip(self.center + U @ self.rotation.T, self.lower, self.upper)
+
+
+def particle_region(lower, upper, x, A, sigma: float, box_scale: float = 1.0) -> tuple[Region, float]:
+    """The local box of a (1+1)-CMA-ES search distribution N(x, σ² A Aᵀ) (Eq. 3.80–3.85): its
+    eigenframe, half-widths √δ·σ·k_m·k_u with k_m = √χ²₀.₉₅(n) (δ read as variances); and the
+    box's largest half-width, the radius of its local GP (Eq. 3.86)."""
+    delta, V = np.linalg.eigh(A @ A.T)
+    k_m = np.sqrt(chi2.ppf(0.95, len(x)))
+    half = np.sqrt(np.maximum(delta, 0.0)) * sigma * k_m * box_scale
+    return Region(lower, upper, np.array(x, float), V, half), float(half.max())
 
 
 def maximize(log_acq, region: Region, rng: np.random.Generator, n_sobol: int = 512, n_polish: int = 3,

@@ -30,9 +30,8 @@ from __future__ import annotations
 from collections import deque
 
 import numpy as np
-from scipy.stats import chi2
 
-from wbopt.optim.acquisition import Region, log_cv, log_eci, log_mcd, log_pf, maximize
+from wbopt.optim.acquisition import Region, log_cv, log_eci, log_mcd, log_pf, maximize, particle_region
 from wbopt.optim.base import Optimizer, derive_seed
 from wbopt.optim.cbo import check_box, initial_design
 from wbopt.optim.cca import OnePlusOneCCA
@@ -53,7 +52,7 @@ class BOCMA(Optimizer):
         self.lam, self.bootstrap_after, self.bootstrap_bo_every = int(particles), int(bootstrap_after), int(bootstrap_bo_every)
         self.deploy_limit, self.steps_per_round = int(deploy_limit), int(steps_per_round)
         self.stagnation_limit, self.death_distance = int(stagnation_limit), float(death_distance)
-        self.k_u, self.k_m = float(box_scale), float(np.sqrt(chi2.ppf(0.95, self.n)))
+        self.k_u = float(box_scale)
         self.local_points, self.n_sobol = int(local_points), int(n_sobol)
         self.surrogate = Surrogate(self.lower, self.upper, refit_every, max_points)
         self._design = deque(initial_design(self.n, int(initial_points), self.lower, self.upper, seed,
@@ -91,18 +90,13 @@ class BOCMA(Optimizer):
         p.tell(y[None, :], [cost], [g])
         p.stagnation = 0 if not np.array_equal(before, p.x) else p.stagnation + 1
 
-    def _local_region(self, p):
-        delta, V = np.linalg.eigh(p.A @ p.A.T)
-        half = np.sqrt(np.maximum(delta, 0.0)) * p.sigma * self.k_m * self.k_u
-        return Region(self.lower, self.upper, p.x.copy(), V, half), float(half.max())
-
     # -- actions -----------------------------------------------------------------------------
     def _bo(self, kind: str, around=None) -> np.ndarray:
         s = self.surrogate
         s.update()
         near, region = None, Region(self.lower, self.upper)
         if around is not None:
-            region, radius = self._local_region(around)
+            region, radius = particle_region(self.lower, self.upper, around.x, around.A, around.sigma, self.k_u)
             near = s.near(around.x, radius, self.local_points)
         best = around.f if (around is not None and kind == "eci") else s.best_cost()
 

@@ -14,10 +14,9 @@ from __future__ import annotations
 
 import numpy as np
 from scipy.special import ndtr
-from scipy.stats import chi2
 
 from wbopt.errors import ConfigError
-from wbopt.optim.acquisition import Region, log_eci, maximize
+from wbopt.optim.acquisition import log_eci, maximize, particle_region
 from wbopt.optim.cbo import check_box
 from wbopt.optim.cca import OnePlusOneCCA
 from wbopt.optim.surrogate import Surrogate
@@ -32,7 +31,7 @@ class SurrogateScreenedCCA(OnePlusOneCCA):
         if not 0 <= screen_below < 1:
             raise ConfigError("optimizer.make.screen_below", screen_below, "must be in [0, 1)")
         self.screen_below, self.max_screened, self.eci_every = float(screen_below), int(max_screened), int(eci_every)
-        self.k_u, self.k_m = float(box_scale), float(np.sqrt(chi2.ppf(0.95, self.n)))
+        self.k_u = float(box_scale)
         self.local_points, self.warmup, self.n_sobol = int(local_points), int(warmup), int(n_sobol)
         self.surrogate = Surrogate(self.lower, self.upper, refit_every, max_points)
         self.screened = 0      # candidates rejected on the models' word, without a rollout
@@ -71,16 +70,15 @@ class SurrogateScreenedCCA(OnePlusOneCCA):
         return y
 
     def _local_eci(self) -> np.ndarray:
-        delta, V = np.linalg.eigh(self.A @ self.A.T)
-        half = np.sqrt(np.maximum(delta, 0.0)) * self.sigma * self.k_m * self.k_u
+        region, radius = particle_region(self.lower, self.upper, self.x, self.A, self.sigma, self.k_u)
         s, best = self.surrogate, self.f
-        near = s.near(self.x, float(half.max()), self.local_points)
+        near = s.near(self.x, radius, self.local_points)
 
         def acq(X):
             mu, sd, mu_g, sd_g = s.predict(X, near)
             return log_eci(mu, sd, best, mu_g, sd_g)
 
-        y = maximize(acq, Region(self.lower, self.upper, self.x.copy(), V, half), self.rng, self.n_sobol)
+        y = maximize(acq, region, self.rng, self.n_sobol)
         self._z = np.linalg.solve(self.A, (y - self.x) / self.sigma)
         self.eci_steps += 1
         return y
