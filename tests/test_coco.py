@@ -4,6 +4,7 @@ import subprocess
 import sys
 from pathlib import Path
 
+import numpy as np
 import pandas as pd
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -30,3 +31,38 @@ def test_unknown_method_is_one_line(tmp_path):
     res = subprocess.run([sys.executable, "-m", "wbopt.run.coco", "--methods", "nope", "--out", str(tmp_path)],
                          capture_output=True, text=True, timeout=60)
     assert res.returncode == 2 and res.stderr.startswith("wbopt.run.coco: error: --methods='nope'")
+
+
+def test_a_run_spends_coco_calls_not_evaluations_and_cca_skips_infeasible_objectives():
+    """COCO's budget counts f and g calls; cca never reads an infeasible candidate's f, so it is not
+    asked for one and gets more candidates from the same calls; pycma_al asks both every time."""
+    import cocoex
+
+    from wbopt.optim import minimize
+
+    for method, lazy in (("cca", True), ("pycma_al", False)):
+        suite = cocoex.Suite("bbob-constrained", "", "dimensions: 5 instance_indices: 1 function_indices: 13")  # ellipsoid, 1 constraint
+        p = next(iter(suite))
+        f_calls, g_calls = [], []
+
+        def f(x, p=p):
+            f_calls.append(1)
+            return p(x)
+
+        def g(x, p=p):
+            g_calls.append(1)
+            return p.constraint(x)
+
+        res = minimize(f, p.initial_solution, constraints=g, method=method, budget=1000, seed=1,
+                       stop=lambda p=p: p.evaluations + p.evaluations_constraints + 2 > 1000,
+                       bounds=(p.lower_bounds, p.upper_bounds))
+        # stop() is asked before each ask: a batch begun inside the budget is finished (pycma_al's λ = 8)
+        assert p.evaluations + p.evaluations_constraints <= 1000 + (0 if lazy else 2 * 8)
+        assert len(g_calls) == len(res.history) and res.feasible
+        infeasible = int((~res.history["feasible"]).sum())
+        if lazy:  # f only for the feasible candidates: more candidates than the 500 of f+g each
+            assert infeasible > 0 and len(f_calls) == len(g_calls) - infeasible and len(g_calls) > 500
+            assert np.isinf(res.history.loc[~res.history["feasible"], "f"]).all()
+        else:
+            assert len(f_calls) == len(g_calls) <= 508
+        p.free()

@@ -91,6 +91,12 @@ class Optimizer(ABC):
     def stop(self) -> bool:
         return self.evaluations >= self.budget
 
+    @property
+    def needs_infeasible_cost(self) -> bool:
+        """Whether an infeasible candidate's cost changes what the method does next (minimize's
+        `constraints=` skips computing it where it does not)."""
+        return True
+
     def close(self) -> None:
         """Release what the method holds (threads, processes); called once the run ends, however."""
 

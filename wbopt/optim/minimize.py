@@ -1,4 +1,6 @@
-"""`minimize`: any registered optimizer on a Python function returning (f, g) or (f, g, h)."""
+"""`minimize`: any registered optimizer on a Python function returning (f, g) or (f, g, h), or on
+an objective and a separate constraint function (`constraints=`), which lets a method that
+never looks at an infeasible point's cost skip computing it (COCO counts f and g calls apart)."""
 
 from __future__ import annotations
 
@@ -32,12 +34,17 @@ def _split(out) -> tuple[float, np.ndarray, np.ndarray]:
 
 
 def minimize(fun, x0, *, method: str = "cca", sigma0: float = 0.1, budget: int = 1000, seed: int = 1,
-             bounds=None, eps_eq: float = 1e-4, **options) -> MinimizeResult:
+             bounds=None, eps_eq: float = 1e-4, constraints=None, stop=None,
+             **options) -> MinimizeResult:
     """Minimize f subject to g ≤ 0 (and |h| ≤ eps_eq for equalities) with `method`.
 
     `sigma0` is relative to the box width per coordinate when `bounds` = (lower, upper) is
     given, absolute otherwise. Equalities are handed to the optimizers as the inequalities
-    |h_j| − eps_eq ≤ 0. `options` go to the optimizer's constructor.
+    |h_j| − eps_eq ≤ 0. `options` go to the optimizer's constructor. With `constraints`
+    (x ↦ g or (g, h)), `fun` returns f alone and is called first on g: for an infeasible x
+    only if the method reads infeasible costs (`needs_infeasible_cost`); otherwise its f is
+    +inf, not computed. `stop()`, checked before each ask, ends the run early when true
+    (COCO's budget counts f and g calls, not evaluations).
     """
     from wbopt.optim import REGISTRY
 
@@ -46,7 +53,8 @@ def minimize(fun, x0, *, method: str = "cca", sigma0: float = 0.1, budget: int =
     opt = entry.cls(x0.size, x0, sigma0, bounds, seed, budget, **options)
     rows, seen = [], []  # seen: (x, g, h) of every evaluation, to return the best one's g and h
     try:
-        _loop(fun, opt, eps_eq, rows, seen)
+        _loop(fun if constraints is None else _lazy(fun, constraints, opt, eps_eq), opt, eps_eq, rows, seen,
+              stop or (lambda: False))
     finally:
         opt.close()  # also when fun raised: no thread is left waiting
     history = pd.DataFrame(rows)
@@ -56,8 +64,20 @@ def minimize(fun, x0, *, method: str = "cca", sigma0: float = 0.1, budget: int =
     return MinimizeResult(res.x, res.cost, g, h, res.feasible, res.evaluations, history)
 
 
-def _loop(fun, opt, eps_eq: float, rows: list, seen: list) -> None:
-    while not opt.stop():
+def _lazy(objective, constraints, opt, eps_eq: float):
+    """(f, g, h) with f computed only when the optimizer will read it."""
+    def fun(x):
+        out = constraints(x)
+        g, h = (out if isinstance(out, tuple) else (out, np.zeros(0)))
+        g, h = np.atleast_1d(np.asarray(g, float)), np.atleast_1d(np.asarray(h, float))
+        violated = bool(np.any(~(g <= 0))) or bool(np.any(~(np.abs(h) <= eps_eq)))
+        f = float(objective(x)) if opt.needs_infeasible_cost or not violated else np.inf
+        return f, g, h
+    return fun
+
+
+def _loop(fun, opt, eps_eq: float, rows: list, seen: list, stop) -> None:
+    while not opt.stop() and not stop():
         X = np.atleast_2d(opt.ask())
         fs, G = [], []
         for x in X:

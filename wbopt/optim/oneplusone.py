@@ -150,6 +150,11 @@ class OnePlusOneCMA(Optimizer):
         self.trace.append({"incumbent_feasible": self.parent_feasible, "sigma": self.sigma})
 
     @property
+    def needs_infeasible_cost(self) -> bool:
+        """Infeasible candidates are ranked by Σ max(0, g) alone, unless w > 0."""
+        return self.w_cost > 0
+
+    @property
     def incumbent_violation(self) -> float:
         """Σ max(0, g) of the parent: 0 once feasible."""
         return 0.0 if self.parent_feasible else self.violation

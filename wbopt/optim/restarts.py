@@ -92,3 +92,7 @@ class Restarts(Optimizer):
     @property
     def incumbent_violation(self) -> float:
         return self.inner.incumbent_violation
+
+    @property
+    def needs_infeasible_cost(self) -> bool:
+        return self.inner.needs_infeasible_cost

@@ -4,9 +4,12 @@
         --budget-multiplier 1000 --out runs/coco
 
 Each problem starts from the suite's feasible initial solution, in the suite's box
-(σ0 relative to its width). COCO counts f and g evaluations together, and so does the
-budget: one wbopt evaluation asks for f and g, i.e. costs 2, so a run has
-budget_multiplier · dimension / 2 evaluations. `cocoex.Observer` writes the data folder
+(σ0 relative to its width). COCO counts f and g calls together, and so does the budget
+(budget_multiplier · dimension calls): every candidate costs a g call, and an f call
+unless it is infeasible and the method never reads infeasible costs (cca, oneplusone:
+`Optimizer.needs_infeasible_cost`), so such a method gets more candidates from the
+same budget, as COCO intends. The budget is checked before each ask: a method that asks
+a batch (pycma_al's λ) finishes the batch it began. `cocoex.Observer` writes the data folder
 (`OUT/exdata/wbopt-METHOD/`) that `cocopp` reads; `analysis/coco_table.py OUT` makes the
 wbopt summary table from those files.
 """
@@ -48,9 +51,14 @@ def run_method(method: str, dimensions: str, instances: str, functions: str | No
         observer = cocoex.Observer("bbob-constrained", f"result_folder: wbopt-{method} algorithm_name: wbopt-{method}")
         for problem in suite:
             problem.observe_with(observer)
-            budget = max(1, budget_multiplier * problem.dimension // 2)
-            minimize(lambda x, p=problem: (p(x), np.asarray(p.constraint(x))), problem.initial_solution,
-                     method=method, sigma0=sigma0, budget=budget, seed=seed,
+            calls = max(2, budget_multiplier * problem.dimension)
+
+            def spent(p=problem, calls=calls) -> bool:  # the next candidate could cost 2 calls
+                return p.evaluations + p.evaluations_constraints + 2 > calls
+
+            # f is asked only where the method reads it (cca: feasible candidates), g always
+            minimize(problem, problem.initial_solution, constraints=problem.constraint, stop=spent,
+                     method=method, sigma0=sigma0, budget=calls, seed=seed,  # spent() ends it
                      bounds=(problem.lower_bounds, problem.upper_bounds))
             problem.free()
             count += 1
