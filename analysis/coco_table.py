@@ -1,11 +1,13 @@
 """Summary of bbob-constrained runs from COCO's data folders (the files cocoex.Observer wrote).
 
-    python analysis/coco_table.py OUT [--multiples 10,100,1000]
+    python analysis/coco_table.py OUT [--multiples 10,100,1000] [--cocopp]
 
 For every method folder OUT/exdata/wbopt-METHOD and dimension: the fraction of
 (problem, target) pairs reached within B·dimension evaluations, f and g evaluations
 counted together as COCO does, targets f − f_opt (+ Σ g⁺ as COCO logs it) ≤ 10^k for
-k = 2 … −6. Writes coco_table.csv and coco_ecdf.png in OUT.
+k = 2 … −6. Writes coco_table.csv and coco_ecdf.png in OUT; with --cocopp also COCO's own
+post-processing of every method folder, the HTML report OUT/ppdata/index.html (ECDFs per
+function group and dimension, ERT tables), which takes minutes on the full suite.
 """
 
 from __future__ import annotations
@@ -86,10 +88,23 @@ def ecdf_plot(hits: pd.DataFrame, path: Path) -> None:
     save_figure(fig, path, dpi=100)
 
 
+def cocopp_report(root: Path) -> Path:
+    """COCO's post-processing (cocopp) of every wbopt-* folder below root/exdata → root/ppdata."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import cocopp
+
+    folders = [str(d) for d in sorted((root / "exdata").glob("wbopt-*"))]
+    cocopp.main(["-o", str(root / "ppdata"), "--no-svg", *folders])
+    return root / "ppdata" / "index.html"
+
+
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("out", type=Path)
     ap.add_argument("--multiples", default="10,100,1000")
+    ap.add_argument("--cocopp", action="store_true", help="also write cocopp's HTML report to OUT/ppdata")
     args = ap.parse_args(argv)
     hits = hitting_times(args.out)
     if hits.empty:
@@ -103,6 +118,8 @@ def main(argv=None) -> int:
     for _, r in tab.sort_values(["dimension", "method"]).iterrows():
         print(f"| {r['method']} | {r['dimension']} | {r['problems']} | " + " | ".join(f"{r[c]:.3f}" for c in cols) + " |")
     ecdf_plot(hits, args.out / "coco_ecdf.png")
+    if args.cocopp:
+        print(f"cocopp report: {cocopp_report(args.out)}")
     return 0
 
 

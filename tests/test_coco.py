@@ -17,14 +17,18 @@ def test_coco_run_and_table(tmp_path):
     assert run.returncode == 0, run.stderr[-2000:]
     for method in ("cca", "pycma_al"):
         assert list((tmp_path / "exdata" / f"wbopt-{method}").glob("data_f1/*DIM2.dat"))
-    res = subprocess.run([sys.executable, str(ROOT / "analysis" / "coco_table.py"), str(tmp_path)],
-                         capture_output=True, text=True, timeout=120)
+    res = subprocess.run([sys.executable, str(ROOT / "analysis" / "coco_table.py"), str(tmp_path), "--cocopp"],
+                         capture_output=True, text=True, timeout=300)
     assert res.returncode == 0, res.stderr
     tab = pd.read_csv(tmp_path / "coco_table.csv")
     assert sorted(tab["method"]) == ["cca", "pycma_al"] and (tab["problems"] == 2).all()
     assert tab["reached@10d"].le(tab["reached@100d"]).all() and tab["reached@100d"].between(0, 1).all()
     # the f1 sphere-like problem: at least the coarsest target (10²) is reached by both
     assert (tab["reached@100d"] > 0).all()
+    # cocopp's report compares the two: one comparison folder whose figure page names both
+    assert (tmp_path / "ppdata" / "index.html").is_file()
+    (pages,) = [list(d.glob("ppfigs.html")) for d in (tmp_path / "ppdata").iterdir() if d.is_dir()]
+    assert "wbopt-cca" in pages[0].read_text() and "wbopt-pycma" in pages[0].read_text()
 
 
 def test_unknown_method_is_one_line(tmp_path):
