@@ -1,3 +1,11 @@
+import os
+
+# One BLAS thread per test process: the suite runs as two xdist workers on two cores (README),
+# and the GP methods' small matrices only lose from threads fighting over them. Set before
+# numpy loads, and inherited by the commands the tests start.
+for _var in ("OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS", "MKL_NUM_THREADS"):
+    os.environ.setdefault(_var, "1")
+
 import numpy as np
 import pytest
 from hydra import compose, initialize_config_module

@@ -38,13 +38,14 @@ def test_unknown_method_is_one_line(tmp_path):
 
 
 def test_a_run_spends_coco_calls_not_evaluations_and_cca_skips_infeasible_objectives():
-    """COCO's budget counts f and g calls; cca never reads an infeasible candidate's f, so it is not
-    asked for one and gets more candidates from the same calls; pycma_al asks both every time."""
+    """COCO's budget counts f and g calls; cca and the death-penalty cmaes never read an infeasible
+    candidate's f, so it is not asked for one and they get more candidates from the same calls;
+    pycma_al asks both every time."""
     import cocoex
 
     from wbopt.optim import minimize
 
-    for method, lazy in (("cca", True), ("pycma_al", False)):
+    for method, lazy, batch in (("cca", True, 1), ("cmaes", True, 8), ("pycma_al", False, 8)):
         suite = cocoex.Suite("bbob-constrained", "", "dimensions: 5 instance_indices: 1 function_indices: 13")  # ellipsoid, 1 constraint
         p = next(iter(suite))
         f_calls, g_calls = [], []
@@ -60,8 +61,8 @@ def test_a_run_spends_coco_calls_not_evaluations_and_cca_skips_infeasible_object
         res = minimize(f, p.initial_solution, constraints=g, method=method, budget=1000, seed=1,
                        stop=lambda p=p: p.evaluations + p.evaluations_constraints + 2 > 1000,
                        bounds=(p.lower_bounds, p.upper_bounds))
-        # stop() is asked before each ask: a batch begun inside the budget is finished (pycma_al's λ = 8)
-        assert p.evaluations + p.evaluations_constraints <= 1000 + (0 if lazy else 2 * 8)
+        # stop() is asked before each ask: a batch begun inside the budget is finished (λ = 8 in 5-D)
+        assert p.evaluations + p.evaluations_constraints <= 1000 + 2 * (batch - 1)
         assert len(g_calls) == len(res.history) and res.feasible
         infeasible = int((~res.history["feasible"]).sum())
         if lazy:  # f only for the feasible candidates: more candidates than the 500 of f+g each

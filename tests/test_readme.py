@@ -1,4 +1,4 @@
-"""Every shell command of the README runs, in order, in a scratch folder, with tiny budgets.
+"""Every shell command of the README runs, in order, one scratch folder per `## ` section, with tiny budgets.
 
 The commands are read from the README's ```bash blocks (continuation lines joined, comments
 dropped); only the first two (install + default run, the tests) are left to CI itself. Each
@@ -19,15 +19,23 @@ ROOT = Path(__file__).resolve().parents[1]
 TINY = ["budget=4", "sim.duration=0.2"]
 
 
-def readme_commands() -> list[str]:
+def readme_sections() -> dict[str, list[str]]:
+    """`## ` section title → its commands, in README order (the top section holds the first two)."""
     text = (ROOT / "README.md").read_text()
-    commands = []
-    for block in re.findall(r"```bash\n(.*?)```", text, re.S):
-        for line in block.replace("\\\n", " ").splitlines():
+    sections, title = {"(top)": []}, "(top)"
+    for m in re.finditer(r"^## ([^\n]*)$|```bash\n(.*?)```", text, re.S | re.M):
+        if m.group(1) is not None:
+            title = m.group(1).strip()
+            continue
+        for line in m.group(2).replace("\\\n", " ").splitlines():
             line = re.sub(r"\s+#.*$", "", line.strip())
             if line and not line.startswith("#"):
-                commands.append(line)
-    return commands
+                sections.setdefault(title, []).append(line)
+    return {t: c for t, c in sections.items() if c}
+
+
+def readme_commands() -> list[str]:
+    return [c for commands in readme_sections().values() for c in commands]
 
 
 def tiny(argv: list[str]) -> list[str]:
@@ -53,15 +61,25 @@ def tiny(argv: list[str]) -> list[str]:
 def test_readme_starts_with_install_and_tests():
     commands = readme_commands()
     assert commands[0] == 'python3.11 -m venv .venv && .venv/bin/pip install -e ".[test]" && .venv/bin/wbopt'
-    assert commands[1] == ".venv/bin/python -m pytest -q"
+    assert commands[1] == ".venv/bin/python -m pytest -q -n 2"
     with open(ROOT / ".ci" / "run") as ci:
-        assert ".venv/bin/python -m pytest -q" in ci.read()
+        assert ci.read().rstrip().endswith("\n" + commands[1])
+
+
+SECTIONS = [t for t in readme_sections() if t != "(top)"]
+
+
+def test_the_sections_hold_every_command_after_the_first_two():
+    assert readme_sections()["(top)"] == readme_commands()[:2]
+    assert sum(len(readme_sections()[t]) for t in SECTIONS) == len(readme_commands()) - 2
 
 
 @pytest.mark.slow
-def test_every_readme_command_runs(tmp_path):
+@pytest.mark.parametrize("section", SECTIONS, ids=[re.sub(r"\W+", "_", t)[:40].strip("_") for t in SECTIONS])
+def test_every_readme_command_runs(tmp_path, section):
+    """A section's commands in order, in one scratch folder (its analysis reads its own runs)."""
     (tmp_path / "examples").symlink_to(ROOT / "examples")  # README paths are relative to the checkout
-    for command in readme_commands()[2:]:
+    for command in readme_sections()[section]:
         argv = tiny(shlex.split(command))
         out = subprocess.run(argv, cwd=tmp_path, capture_output=True, text=True, timeout=900)
         assert out.returncode == 0, f"{command}\n{out.stdout[-1500:]}\n{out.stderr[-3000:]}"

@@ -19,3 +19,8 @@ class CMAESDeathPenalty(PycmaStrategy):
 
     def _ranking_values(self, X, costs, G) -> np.ndarray:
         return np.where(np.all(G <= 0, axis=1), costs, self.death_cost)
+
+    @property
+    def needs_infeasible_cost(self) -> bool:
+        """An infeasible candidate ranks by `death_cost` whatever its cost."""
+        return False
