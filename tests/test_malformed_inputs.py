@@ -94,6 +94,7 @@ def test_seeds_beyond_32_bits_are_refused_not_folded_onto_small_ones():
 
 @pytest.mark.parametrize("argv,message", [
     (["experiment=hb", "optimizer=cbo", "optimizer.make.use_x0=maybe"], "optimizer.make.use_x0='maybe': must be true or false"),
+    (["experiment=jaco_wall", "video=maybe"], "video='maybe': must be true or false"),
     (["experiment=hb", "optimizer=bocma", "optimizer.make.particles=abc"], "optimizer.make.particles='abc': must be a number"),
     (["experiment=hb", "optimizer=cobyqa", "optimizer.make.initial_radius=wide"],
      "optimizer.make.initial_radius='wide': must be a number"),

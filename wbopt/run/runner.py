@@ -27,9 +27,10 @@ log = logging.getLogger("wbopt")  # Hydra sends it to the console and the run's 
 
 
 def config_digest(cfg: DictConfig) -> str:
-    """What the run's results depend on: the config without `hydra` and `sim.workers`."""
+    """What the run's results depend on: the config without `hydra`, `sim.workers` and `video`."""
     plain = OmegaConf.to_container(cfg, resolve=True)
     plain.pop("hydra", None)
+    plain.pop("video", None)
     plain.get("sim", {}).pop("workers", None)  # the same tables for any number of workers
     return hashlib.sha256(json.dumps(plain, sort_keys=True).encode()).hexdigest()[:10]
 
@@ -161,6 +162,8 @@ def _run_locked(cfg: DictConfig, out_dir: Path, controller: str | None) -> str:
             if pool is not None:
                 pool.close()
         _write_results(cfg, out_dir, problem, opt, rows)
+        if cfg.get("video", True):
+            _write_video(cfg, exp, out_dir, opt.result.x)
     except Exception as exc:  # noqa: BLE001 - a failed run is recorded, never lost
         if rows:
             write_table(_ordered(pd.DataFrame(rows)), out_dir / "evaluations")
@@ -252,6 +255,20 @@ def _evaluate_batch(X, problem, rows: list, ident: dict, best: float, restart: i
 
 def _ordered(df: pd.DataFrame) -> pd.DataFrame:
     return df[EVALUATION_COLUMNS + [c for c in df.columns if c not in EVALUATION_COLUMNS]]
+
+
+def _write_video(cfg, exp, out_dir: Path, x) -> None:
+    """best.mp4 and best_filmstrip.png (wbopt.run.replay); a machine that cannot render says so and goes on."""
+    import mujoco
+
+    from wbopt.run.replay import is_replayable, render_best
+
+    if not is_replayable(cfg):
+        return
+    try:
+        render_best(exp, x, out_dir)
+    except (mujoco.FatalError, ImportError, RuntimeError, OSError) as exc:  # no GL or ffmpeg here; results stand
+        log.warning("no video of the best motion (video=false turns it off): %s", " ".join(str(exc).split())[:300])
 
 
 def _write_best(out_dir: Path, problem, res, suffix: str, run_id: str):

@@ -11,7 +11,7 @@ from wbopt.errors import ConfigError
 from wbopt.run.targets import SAFE_NAME, check_config_targets, check_target
 
 TOP_LEVEL = {"experiment_name", "seed", "budget", "baseline", "problem", "standup", "sim", "robot", "scene", "tasks", "controller",
-             "parametrization", "fitness", "constraints", "optimizer", "hydra"}
+             "parametrization", "fitness", "constraints", "optimizer", "hydra", "video"}
 SIM_KEYS = {"dt", "physics_dt", "duration", "integrator", "max_velocity", "q0_deg", "workers"}
 OPTIMIZER_KEYS = {"name", "x0", "make", "restarts", "restart_schedule", "restart_start"}
 SPECIAL = {"_target_", "_partial_", "_recursive_", "_convert_", "_args_"}
@@ -80,6 +80,8 @@ def _check_scalars(cfg: DictConfig) -> None:
         value = cfg.sim.get(key)
         if isinstance(value, bool) or not isinstance(value, (int, float)) or not 0 < value < float("inf"):
             raise ConfigError(f"sim.{key}", value, "must be a positive number")
+    if not isinstance(cfg.get("video", True), bool):
+        raise ConfigError("video", cfg.get("video"), "must be true or false")
     workers = cfg.sim.get("workers", 1)
     if isinstance(workers, bool) or not isinstance(workers, int) or not 1 <= workers <= 256:
         raise ConfigError("sim.workers", workers, "must be an integer in [1, 256] (processes)")

@@ -1,0 +1,90 @@
+"""Replay: a run's best re-simulated and rendered offscreen (MuJoCo, EGL) to best.mp4 and a filmstrip."""
+
+import subprocess
+import sys
+
+import numpy as np
+import pytest
+
+from wbopt.errors import ConfigError
+
+
+def tiny_run(tmp_path, experiment: str, *extra) -> "Path":  # noqa: F821
+    folder = tmp_path / experiment
+    out = subprocess.run([sys.executable, "-m", "wbopt.run.app", f"experiment={experiment}", "budget=3",
+                          "sim.duration=2.0", f"hydra.run.dir={folder}", *extra],
+                         capture_output=True, text=True, timeout=600)
+    assert out.returncode == 0, out.stderr[-2000:]
+    return folder
+
+
+@pytest.mark.parametrize("experiment", ["jaco_wall", "icub_one_hand"])
+def test_the_video_shows_the_robot_moving(tmp_path, experiment):
+    import imageio.v2 as imageio
+
+    from wbopt.run.replay import replay_run
+
+    folder = tiny_run(tmp_path, experiment)
+    info = replay_run(folder, fps=10, width=160, height=120, frames=4)
+    assert info["frames"] == 21 and info["seconds"] == pytest.approx(1.99)  # t = 0, 0.1, …, 1.9 and the last step
+    reader = imageio.get_reader(folder / "best.mp4", format="FFMPEG")
+    frames = np.stack([f for f in reader])
+    meta = reader.get_meta_data()
+    reader.close()
+    assert frames.shape == (21, 120, 160, 3) and meta["fps"] == 10 and meta["duration"] > 1.5
+    first, last = frames[0].astype(float), frames[-1].astype(float)
+    for frame in (first, last):  # not blank: sky, floor, robot and obstacle make a spread of colours
+        assert frame.std() > 20 and len(np.unique(frame.reshape(-1, 3) // 32, axis=0)) >= 4
+    moved = np.abs(first - last).max(axis=2) > 40  # pixels whose colour changed a lot
+    assert moved.mean() > 0.002, "the robot should move between the first and the last frame"
+    strip = imageio.imread(folder / "best_filmstrip.png")
+    assert strip.shape == (120, 4 * 160 + 3 * 4, 3)
+
+
+def test_replay_refuses_an_analytic_run_in_one_line(tmp_path):
+    from wbopt.run.replay import main
+
+    folder = tmp_path / "g06"
+    out = subprocess.run([sys.executable, "-m", "wbopt.run.app", "experiment=g06", "budget=2",
+                          f"hydra.run.dir={folder}"], capture_output=True, text=True, timeout=300)
+    assert out.returncode == 0, out.stderr[-2000:]
+    res = subprocess.run([sys.executable, "-m", "wbopt.run.replay", str(tmp_path)], capture_output=True,
+                         text=True, timeout=300)
+    assert res.returncode == 2 and res.stderr.strip().splitlines() == [
+        f"replay: error: {folder}: config.yaml='g06': only the arm experiments are replayed (an analytic "
+        "problem has no motion; the stand-up is not replayed yet)"]
+    assert main([str(tmp_path / "nothing")]) == 2
+
+
+def test_render_settings_are_checked():
+    from wbopt.run.replay import Replay, filmstrip, render_motion
+
+    with pytest.raises(ConfigError, match="--fps=0"):
+        render_motion(None, [0, 1], np.zeros((2, 1)), fps=0)
+    with pytest.raises(ConfigError, match="--frames=0"):
+        filmstrip(Replay(np.zeros((3, 8, 8, 3), np.uint8), np.arange(3.0)), 0)
+
+
+def test_a_run_ends_with_its_video_unless_switched_off_and_a_machine_without_gl_only_warns(tmp_path):
+    import json
+    import os
+
+    base = ["experiment=jaco_wall", "budget=2", "sim.duration=0.3"]
+    on = tiny_run_args(tmp_path / "on", base)
+    off = tiny_run_args(tmp_path / "off", [*base, "video=false"])
+    assert (on / "best.mp4").stat().st_size > 0 and (on / "best_filmstrip.png").is_file()
+    assert not (off / "best.mp4").exists() and not (off / "best_filmstrip.png").exists()
+    digests = {json.loads((d / "status.json").read_text())["config_digest"] for d in (on, off)}
+    assert len(digests) == 1  # the video changes no result: same run id
+    env = {**os.environ, "MUJOCO_GL": "glfw", "DISPLAY": ""}  # no display, no offscreen context
+    no_gl = tiny_run_args(tmp_path / "nogl", base, env=env, want_stderr=True)
+    folder, err = no_gl
+    assert (folder / "best.json").is_file() and not (folder / "best.mp4").exists()
+    assert "no video of the best motion (video=false turns it off)" in err
+
+
+def tiny_run_args(folder, args, env=None, want_stderr=False):
+    out = subprocess.run([sys.executable, "-m", "wbopt.run.app", *args, f"hydra.run.dir={folder}"],
+                         capture_output=True, text=True, timeout=600, env=env)
+    assert out.returncode == 0, out.stderr[-2000:]
+    return (folder, out.stderr + out.stdout) if want_stderr else folder

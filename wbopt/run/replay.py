@@ -1,0 +1,256 @@
+"""Watch a run's best motion: re-simulate best.json and render it to best.mp4 and a filmstrip.
+
+    python -m wbopt.run.replay DIR [--fps 20] [--width 320] [--height 240] [--frames 6] [--azimuth 45]
+
+Every arm run writes these at its end unless `video=false`; this command (re)makes them for
+a run folder, or for every run below a sweep folder, e.g. at another size.
+
+The run is rebuilt from its own config.yaml, validated first (allow-listed targets only, as
+verify does), its best parameters re-simulated, and every 1/fps s of the motion drawn with
+MuJoCo's offscreen renderer (EGL, set in wbopt/__init__; `MUJOCO_GL` overrides it): each link is a capsule between
+consecutive joint origins (and on to every task frame), the scene's boxes are drawn
+translucent red, the task goals as green spheres; a floor at the robot's lowest point. The
+URDF meshes are not drawn (MuJoCo cannot load the .dae files), so this shows the kinematics
+the constraints see, not the robot's skin. Writes RUN_DIR/best.mp4 (H.264 through
+imageio-ffmpeg) and RUN_DIR/best_filmstrip.png (`--frames` evenly spaced instants side by
+side, the time printed under none: the first is t = 0, the last t = T), both atomically.
+The floating-base stand-up has its own problem type and is not replayed yet.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import os
+import sys
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+
+from wbopt.errors import ConfigError
+
+
+@dataclass
+class Replay:
+    """The rendered motion: frames (k, h, w, 3) uint8 at times t (s)."""
+
+    frames: np.ndarray
+    t: np.ndarray
+
+
+class MotionRenderer:
+    """Draws robot postures as capsules with MuJoCo; one renderer reused for every frame."""
+
+    LINK_RGBA = (0.25, 0.45, 0.85, 1.0)
+    BOX_RGBA = (0.85, 0.25, 0.2, 0.45)
+    GOAL_RGBA = (0.1, 0.75, 0.25, 1.0)
+
+    def __init__(self, robot, boxes=(), goals=(), extra_frames=(), width: int = 480, height: int = 360,
+                 radius: float = 0.03, azimuth: float = 45.0):
+        import mujoco
+        import pinocchio as pin
+
+        if width < 16 or height < 16:
+            raise ConfigError("--width/--height", [width, height], "must be at least 16 pixels")
+        self.mj, self.pin, self.robot, self.radius = mujoco, pin, robot, float(radius)
+        self.azimuth = float(azimuth)  # deg, MuJoCo's free camera: 0 looks along +x
+        self.boxes, self.goals = list(boxes), [np.asarray(g, float) for g in goals]
+        model = robot.model
+        self.segments = [(model.parents[j], j) for j in range(2, model.njoints)]  # joint → joint
+        self.frame_links = [(model.frames[f].parentJoint, f) for f in extra_frames]  # joint → task frame
+        self.spec_model = mujoco.MjModel.from_xml_string(
+            '<mujoco><visual><global offwidth="%d" offheight="%d"/>'
+            '<headlight ambient=".45 .45 .45" diffuse=".55 .55 .55" specular=".1 .1 .1"/></visual>'
+            '<asset><texture type="skybox" builtin="gradient" rgb1="1 1 1" rgb2=".75 .8 .88" width="16" height="16"/>'
+            '</asset><worldbody><light pos="0 0 4" dir="0 0 -1" directional="true"/></worldbody></mujoco>'
+            % (width, height))
+        self.data = mujoco.MjData(self.spec_model)
+        self.renderer = mujoco.Renderer(self.spec_model, height, width)
+        self.camera = mujoco.MjvCamera()
+        self.pin_data = model.createData()
+
+    def joint_positions(self, q) -> tuple[np.ndarray, np.ndarray]:
+        """World positions (m) of every joint origin and of every extra frame at configuration q."""
+        model, data = self.robot.model, self.pin_data
+        self.pin.forwardKinematics(model, data, np.asarray(q, float))
+        self.pin.updateFramePlacements(model, data)
+        joints = np.array([data.oMi[j].translation.copy() for j in range(model.njoints)])
+        frames = np.array([data.oMf[f].translation.copy() for _, f in self.frame_links]).reshape(-1, 3)
+        return joints, frames
+
+    def aim(self, postures) -> None:
+        """A fixed camera that sees every posture, the boxes and the goals."""
+        pts = [self.joint_positions(q)[0] for q in postures]
+        pts += [np.array([b.center - b.half, b.center + b.half]) for b in self.boxes]
+        pts += [g[None] for g in self.goals]
+        allp = np.vstack(pts)
+        lo, hi = allp.min(axis=0), allp.max(axis=0)
+        self.floor = float(lo[2]) - 0.02
+        self.camera.lookat[:] = 0.5 * (lo + hi)
+        self.extent = float(np.linalg.norm(hi - lo))
+        self.camera.distance = 1.1 * self.extent + 0.2
+        self.camera.azimuth, self.camera.elevation = self.azimuth, -25.0
+
+    def _add(self, scene, geom_type, size, pos, rgba, mat=None, connect=None) -> None:
+        if scene.ngeom >= scene.maxgeom:
+            return
+        g = scene.geoms[scene.ngeom]
+        self.mj.mjv_initGeom(g, geom_type, np.asarray(size, float), np.asarray(pos, float),
+                             (np.eye(3) if mat is None else mat).reshape(-1), np.asarray(rgba, np.float32))
+        if connect is not None:
+            self.mj.mjv_connector(g, geom_type, self.radius, connect[0], connect[1])
+        scene.ngeom += 1
+
+    def draw(self, q) -> np.ndarray:
+        mj = self.mj
+        self.renderer.update_scene(self.data, camera=self.camera)
+        scene = self.renderer.scene
+        for flag in (mj.mjtRndFlag.mjRND_SHADOW, mj.mjtRndFlag.mjRND_REFLECTION):
+            scene.flags[flag] = 0  # llvmpipe (software GL) renders each of these at a cost
+        joints, frames = self.joint_positions(q)
+        c = self.camera.lookat
+        self._add(scene, mj.mjtGeom.mjGEOM_PLANE, [self.extent, self.extent, 0.05], [c[0], c[1], self.floor],
+                  (0.78, 0.78, 0.74, 1))
+        for box in self.boxes:
+            self._add(scene, mj.mjtGeom.mjGEOM_BOX, box.half, box.center, self.BOX_RGBA)
+        for goal in self.goals:
+            self._add(scene, mj.mjtGeom.mjGEOM_SPHERE, [0.025] * 3, goal, self.GOAL_RGBA)
+        for parent, child in self.segments:
+            if np.linalg.norm(joints[child] - joints[parent]) > 1e-3:
+                self._add(scene, mj.mjtGeom.mjGEOM_CAPSULE, [0, 0, 0], [0, 0, 0], self.LINK_RGBA,
+                          connect=(joints[parent], joints[child]))
+        for (joint, _), p in zip(self.frame_links, frames):
+            if np.linalg.norm(p - joints[joint]) > 1e-3:
+                self._add(scene, mj.mjtGeom.mjGEOM_CAPSULE, [0, 0, 0], [0, 0, 0], self.LINK_RGBA,
+                          connect=(joints[joint], p))
+        for p in joints[1:]:
+            self._add(scene, mj.mjtGeom.mjGEOM_SPHERE, [1.3 * self.radius] * 3, p, (0.15, 0.15, 0.2, 1))
+        return self.renderer.render().copy()
+
+    def close(self) -> None:
+        self.renderer.close()
+
+
+def render_motion(robot, t, q, boxes=(), goals=(), extra_frames=(), fps: float = 20.0, width: int = 320,
+                  height: int = 240, azimuth: float = 45.0) -> Replay:
+    """Frames every 1/fps s of the recorded motion (t, q), the last instant always included."""
+    if not fps > 0:
+        raise ConfigError("--fps", fps, "must be > 0")
+    t = np.asarray(t, float)
+    picks = np.unique(np.append(np.searchsorted(t, np.arange(t[0], t[-1], 1.0 / fps)), len(t) - 1))
+    renderer = MotionRenderer(robot, boxes, goals, extra_frames, width, height, azimuth=azimuth)
+    try:
+        renderer.aim(q[picks])
+        frames = np.stack([renderer.draw(q[k]) for k in picks])
+    finally:
+        renderer.close()
+    return Replay(frames, t[picks])
+
+
+def filmstrip(replay: Replay, count: int = 6) -> np.ndarray:
+    """`count` evenly spaced frames side by side, separated by white 4-pixel gaps."""
+    if count < 1:
+        raise ConfigError("--frames", count, "must be >= 1")
+    idx = np.unique(np.linspace(0, len(replay.frames) - 1, count).round().astype(int))
+    gap = np.full((replay.frames.shape[1], 4, 3), 255, np.uint8)
+    parts = []
+    for k in idx:
+        parts += [replay.frames[k], gap]
+    return np.hstack(parts[:-1])
+
+
+def write_video(path: Path, frames: np.ndarray, fps: float) -> None:
+    import imageio.v2 as imageio
+
+    from wbopt.run.tables import atomic_write
+
+    def write(tmp):
+        named = f"{tmp}.mp4"  # ffmpeg picks the container from the extension
+        try:
+            with imageio.get_writer(named, format="FFMPEG", fps=fps, codec="libx264", macro_block_size=8,
+                                    output_params=["-pix_fmt", "yuv420p"]) as w:
+                for frame in frames:
+                    w.append_data(frame)
+            os.replace(named, tmp)
+        finally:
+            if os.path.exists(named):
+                os.unlink(named)
+
+    atomic_write(path, write)
+
+
+def write_png(path: Path, image: np.ndarray) -> None:
+    import imageio.v2 as imageio
+
+    from wbopt.run.tables import atomic_write
+
+    atomic_write(path, lambda tmp: imageio.imwrite(tmp, image, format="PNG"))
+
+
+def render_best(exp, x, folder: Path, fps: float = 20.0, width: int = 320, height: int = 240,
+                frames: int = 6, azimuth: float = 45.0) -> dict:
+    """Re-simulate parameters x of a built arm experiment; write best.mp4 and best_filmstrip.png in folder."""
+    from wbopt.tasks import FramePositionTask
+
+    traj = exp.problem.simulate(x)
+    tasks = [t for t in exp.problem.controller.tasks if isinstance(t, FramePositionTask)]
+    replay = render_motion(exp.robot, traj.t, traj.q, boxes=exp.scene.values(), goals=[t.goal for t in tasks],
+                           extra_frames=[t.frame_id for t in tasks], fps=fps, width=width, height=height,
+                           azimuth=azimuth)
+    write_video(Path(folder) / "best.mp4", replay.frames, fps)
+    write_png(Path(folder) / "best_filmstrip.png", filmstrip(replay, frames))
+    return {"folder": str(folder), "frames": len(replay.frames), "seconds": float(replay.t[-1] - replay.t[0])}
+
+
+def is_replayable(cfg) -> bool:
+    """Arm experiments (tasks mixed by priorities) have a motion to draw."""
+    return cfg.get("problem") is None and cfg.get("standup") is None
+
+
+def replay_run(folder: Path, fps: float = 20.0, width: int = 320, height: int = 240, frames: int = 6,
+               azimuth: float = 45.0) -> dict:
+    """Rebuild the run from its folder (validated first) and render its best."""
+    from omegaconf import OmegaConf
+
+    from wbopt.run.build import build_experiment
+    from wbopt.run.validate import validate_config
+
+    folder = Path(folder)
+    cfg = OmegaConf.load(folder / "config.yaml")
+    validate_config(cfg)  # someone else's folder: allowed targets only, before building anything
+    if not is_replayable(cfg):
+        raise ConfigError("config.yaml", cfg.get("experiment_name"), "only the arm experiments are replayed "
+                          "(an analytic problem has no motion; the stand-up is not replayed yet)")
+    best = json.loads((folder / "best.json").read_text())
+    exp = build_experiment(cfg)
+    x = np.asarray(best["parameters"], float)
+    if x.shape != (exp.problem.dimension,):
+        raise ConfigError("best.json parameters", len(x), f"expected {exp.problem.dimension} values")
+    return render_best(exp, x, folder, fps, width, height, frames, azimuth) | {"feasible": bool(best.get("feasible"))}
+
+
+def main(argv=None) -> int:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("dir", type=Path, help="a run folder (with best.json), or a sweep folder: every finished run below")
+    ap.add_argument("--fps", type=float, default=20.0)
+    ap.add_argument("--width", type=int, default=320)
+    ap.add_argument("--height", type=int, default=240)
+    ap.add_argument("--frames", type=int, default=6, help="instants in the filmstrip")
+    ap.add_argument("--azimuth", type=float, default=45.0, help="camera azimuth (deg; 0 looks along +x)")
+    args = ap.parse_args(argv)
+    folders = [p.parent for p in sorted(args.dir.rglob("best.json"))]
+    if not folders:
+        print(f"replay: error: no best.json below {args.dir}", file=sys.stderr)
+        return 2
+    for folder in folders:
+        try:
+            print(replay_run(folder, args.fps, args.width, args.height, args.frames, args.azimuth))
+        except ConfigError as exc:
+            print(f"replay: error: {folder}: {exc}", file=sys.stderr)
+            return 2
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
