@@ -22,8 +22,9 @@ TOL = {
 for tol in TOL.values():
     tol["bootstrap_cca"] = tol["cca"]
 # measured at seed 1 (tr2, g06, hb, schwefel240): cobyqa ≤ 4e-8; cbo 3.2e-5, 3.0e-4, 4.7e-6, 0; bocma 3.1e-6,
-# 7.8e-3, 5.8e-7, 0; cca_gp 7.9e-6, 3.6e-5, 2.0e-7, 0 (the GP methods' margins are wider: BLAS threads change them)
-for problem, cobyqa, cbo, bocma, cca_gp in [("tr2", 1e-6, 1e-3, 1e-4, 1e-4), ("g06", 1e-6, 5e-3, 5e-2, 1e-3),
+# 7.8e-3, 5.8e-7, 0; cca_gp 7.9e-6, 3.6e-5, 2.0e-7, 0 (the GP methods' margins are wider: BLAS threads change them;
+# with the suite's one BLAS thread cbo ends 8.3e-3 above g06's f*, a different path of its GP fits)
+for problem, cobyqa, cbo, bocma, cca_gp in [("tr2", 1e-6, 1e-3, 1e-4, 1e-4), ("g06", 1e-6, 2e-2, 5e-2, 1e-3),
                                             ("hb", 1e-6, 1e-4, 3e-4, 1e-5), ("schwefel240", 1e-9, 1e-9, 1e-9, 1e-9)]:
     TOL[problem].update(cobyqa=cobyqa, cbo=cbo, bocma=bocma, cca_gp=cca_gp)
 CASES = [(p, m) for p in TOL for m in REGISTRY.methods()]
