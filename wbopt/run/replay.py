@@ -169,7 +169,7 @@ def write_video(path: Path, frames: np.ndarray, fps: float) -> None:
         named = f"{tmp}.mp4"  # ffmpeg picks the container from the extension
         try:
             with imageio.get_writer(named, format="FFMPEG", fps=fps, codec="libx264", macro_block_size=8,
-                                    output_params=["-pix_fmt", "yuv420p"]) as w:
+                                    pixelformat="yuv420p") as w:
                 for frame in frames:
                     w.append_data(frame)
             os.replace(named, tmp)
