@@ -1,10 +1,13 @@
-"""Gather every run below DIR into one table: summary.csv, a Markdown table, convergence.png.
+"""Gather every run below DIR into one table: summary.csv, pairwise.csv, summary.md, convergence.png.
 
     python analysis/compare.py DIR [--out OUT]
 
 Reads only the run folders' tables (status.json, evaluations.parquet/csv, best.json,
 baseline.json); it imports nothing from wbopt. A run that has no feasible solution (yet)
-counts as φ = −1, the death-penalty value, in medians and curves.
+counts as φ = −1, the death-penalty value, in medians and curves. Per experiment and method:
+the median final φ with its 95 % percentile-bootstrap CI; per pair of methods: two-sided
+Mann–Whitney U and two-sample Kolmogorov–Smirnov p-values, Holm-corrected over the pairs
+of the experiment (analysis/stats.py). summary.md holds the printed tables.
 """
 
 from __future__ import annotations
@@ -18,7 +21,8 @@ import numpy as np
 import pandas as pd
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))  # run as a script
-from common import markdown_section, quartiles, save_csv, save_figure  # noqa: E402
+from common import markdown_section, quartiles, save_csv, save_figure, save_text  # noqa: E402
+from stats import SEED, median_ci, pairwise_tests  # noqa: E402
 
 
 NO_FEASIBLE = -1.0  # φ of a run without a feasible solution
@@ -50,27 +54,49 @@ def load_runs(root: Path) -> tuple[pd.DataFrame, pd.DataFrame]:
 def summarize(runs: pd.DataFrame) -> pd.DataFrame:
     done = runs[runs["status"] == "done"]
     out = []
+    rng = np.random.default_rng(SEED)
     for (exp, method), g in done.groupby(["experiment", "method"], sort=True):
         f = g["final_best_fitness"].astype(float)
         q25, q50, q75 = quartiles(f)
+        ci_lo, ci_hi = median_ci(f, rng=rng)
         n_all = int(((runs.get("experiment") == exp) & (runs.get("method") == method)).sum())
         out.append({"experiment": exp, "method": method, "runs": len(g), "failed": n_all - len(g),
-                    "median": q50, "q25": q25, "q75": q75, "iqr": q75 - q25, "mean": f.mean(), "sd": f.std(ddof=1),
+                    "median": q50, "median_ci_lo": ci_lo, "median_ci_hi": ci_hi, "q25": q25, "q75": q75, "iqr": q75 - q25, "mean": f.mean(), "sd": f.std(ddof=1),
                     "feasible_frac": g["best_feasible"].mean(), "evaluations": int(g["evaluations"].median()),
                     "final_error_m": float(g["best_final_error_m"].astype(float).median()),
                     "baseline": float(g["baseline_fitness"].median()) if "baseline_fitness" in g else np.nan})
     return pd.DataFrame(out)
 
 
-def markdown(summary: pd.DataFrame) -> str:
-    header = ["method", "runs", "median φ", "IQR", "mean ± sd", "best feasible", "evaluations",
-              "hand distance at T (m)", "hand-tuned φ"]
+def pairwise(runs: pd.DataFrame) -> pd.DataFrame:
+    """Mann–Whitney and K-S between every two methods of an experiment, Holm within the experiment."""
+    done = runs[runs["status"] == "done"]
+    tables = []
+    for exp, g in done.groupby("experiment", sort=True):
+        samples = {m: h["final_best_fitness"].astype(float).to_numpy() for m, h in g.groupby("method")}
+        tables.append(pairwise_tests(samples).assign(experiment=exp))
+    out = pd.concat(tables, ignore_index=True) if tables else pd.DataFrame()
+    return out[["experiment", *[c for c in out.columns if c != "experiment"]]] if len(out) else out
+
+
+def markdown(summary: pd.DataFrame, pairs: pd.DataFrame | None = None) -> str:
+    header = ["method", "runs", "median φ", "95 % CI of the median", "IQR", "mean ± sd", "best feasible",
+              "evaluations", "hand distance at T (m)", "hand-tuned φ"]
     lines = []
     for exp, g in summary.groupby("experiment"):
-        rows = [[r["method"], str(r["runs"]), f"{r['median']:.4f}", f"[{r['q25']:.4f}, {r['q75']:.4f}]",
+        rows = [[r["method"], str(r["runs"]), f"{r['median']:.4f}",
+                 "—" if np.isnan(r["median_ci_lo"]) else f"[{r['median_ci_lo']:.4f}, {r['median_ci_hi']:.4f}]",
+                 f"[{r['q25']:.4f}, {r['q75']:.4f}]",
                  f"{r['mean']:.4f}" + ("" if np.isnan(r["sd"]) else f" ± {r['sd']:.4f}"), f"{r['feasible_frac']:.0%}",
                  str(r["evaluations"]), f"{r['final_error_m']:.3f}", f"{r['baseline']:.4f}"] for _, r in g.iterrows()]
         lines += markdown_section(exp, header, rows)
+        sub = pairs[pairs["experiment"] == exp] if pairs is not None and len(pairs) else []
+        if len(sub):
+            lines += markdown_section(f"{exp}: pairwise tests on the final φ (Holm-corrected over {len(sub)} pairs)",
+                                      ["a", "b", "median a", "median b", "Mann–Whitney p (Holm)", "K-S p (Holm)"],
+                                      [[r["a"], r["b"], f"{r['median_a']:.4f}", f"{r['median_b']:.4f}",
+                                        f"{r['mannwhitney_p']:.3g} ({r['mannwhitney_p_holm']:.3g})",
+                                        f"{r['ks_p']:.3g} ({r['ks_p_holm']:.3g})"] for _, r in sub.iterrows()])
     return "\n".join(lines)
 
 
@@ -114,8 +140,12 @@ def main(argv=None) -> int:
         print(f"compare: no finished runs below {args.dir}", file=sys.stderr)
         return 1
     summary = summarize(runs)
+    pairs = pairwise(runs)
     save_csv(summary, out / "summary.csv")
-    print(markdown(summary))
+    save_csv(pairs, out / "pairwise.csv")
+    text = markdown(summary, pairs)
+    save_text(text + "\n", out / "summary.md")
+    print(text)
     failed = runs[runs["status"] != "done"]
     if len(failed):
         print(f"{len(failed)} run(s) not done: " + ", ".join(failed["folder"]))

@@ -115,6 +115,14 @@ def test_compare_gathers_every_run(two_sweeps, tmp_path):
     hand_evals = pd.concat(pd.read_parquet(d / "evaluations.parquet") for d in run_dirs(a))
     hand_phi = hand_evals.loc[hand_evals["method"] == "handtuned", "fitness"]
     assert hand["baseline"] == pytest.approx(hand_phi.median())
+    # the median's bootstrap CI lies within the runs' range; one row per pair of the three methods
+    finals = summary.set_index("method")
+    assert (finals["median_ci_lo"] <= finals["median"]).all() and (finals["median"] <= finals["median_ci_hi"]).all()
+    pairs = pd.read_csv(tmp_path / "pairwise.csv")
+    assert sorted(zip(pairs["a"], pairs["b"])) == [("cca", "cmaes"), ("cca", "handtuned"), ("cmaes", "handtuned")]
+    assert (pairs["mannwhitney_p_holm"] >= pairs["mannwhitney_p"]).all() and pairs["ks_p_holm"].le(1).all()
+    md = (tmp_path / "summary.md").read_text()
+    assert md.strip() in res.stdout and "| cca | 2 |" in md and "pairwise tests on the final φ (Holm-corrected over 3" in md
 
 
 def test_failed_run_is_recorded(tmp_path):
