@@ -1,4 +1,4 @@
-"""Per-run convergence plot: best feasible fitness against evaluations."""
+"""Per-run figures: convergence (best feasible fitness against evaluations), the best rollout, the stand-up."""
 
 from __future__ import annotations
 
@@ -15,24 +15,48 @@ def _save(fig, path) -> None:
     plt.close(fig)
 
 
-def convergence_plot(df, path, baseline: float | None = None) -> None:
+def convergence_figure(df, baseline: float | None = None, baseline_feasible: bool = True,
+                       analytic: bool = False):
+    """Best feasible φ against evaluations, every evaluation as a dot (infeasible ones as red
+    crosses), the hand-tuned profile's φ where it is feasible; a note when nothing was feasible.
+    Robot fitness lies in [−1, 0]: the axis is clipped there."""
     fig, ax = plt.subplots(figsize=(6, 4))
-    ax.plot(df["eval"], df["best_fitness"], label=f"{df['method'].iloc[0]} (best feasible)")
-    feas = df[df["feasible"]]
-    ax.scatter(feas["eval"], feas["fitness"], s=6, alpha=0.3, label="feasible evaluations")
+    unit = "evaluations" if analytic else "evaluations (rollouts)"
+    feas, infeas = df[df["feasible"]], df[~df["feasible"]]
+    shown = lambda v: v if analytic else v.clip(-1.0, 0.0)  # noqa: E731 - a failed rollout's −∞ drawn at −1
+    ax.scatter(feas["eval"], shown(feas["fitness"]), s=6, alpha=0.3, label=f"feasible evaluations ({len(feas)})")
+    if len(infeas):
+        ax.scatter(infeas["eval"], shown(infeas["fitness"].replace(-float("inf"), -1.0)), s=8, marker="x",
+                   color="tab:red", alpha=0.35, lw=0.8, label=f"infeasible evaluations ({len(infeas)})")
+    if df["best_fitness"].notna().any():
+        ax.plot(df["eval"], df["best_fitness"], color="tab:blue", label=f"{df['method'].iloc[0]} (best feasible)")
+    else:
+        ax.text(0.5, 0.5, f"no feasible evaluation in {len(df)}:\nno best feasible φ to draw", transform=ax.transAxes,
+                ha="center", va="center", color="tab:red")
     if baseline is not None:
-        ax.axhline(baseline, color="k", ls="--", label="hand-tuned")
-    ax.set_xlabel("evaluations (rollouts)")
-    ax.set_ylabel("fitness φ")
+        if baseline_feasible:
+            ax.axhline(baseline, color="k", ls="--", label="hand-tuned")
+        else:
+            ax.plot([], [], " ", label=f"hand-tuned: infeasible (φ = {baseline:.3f}), not drawn")
+    ax.set_xlabel(unit)
+    ax.set_ylabel("−f" if analytic else "fitness φ (a failed rollout: −1)")
+    if not analytic:
+        ax.set_ylim(-1.02, 0.02)
     ax.set_title(f"{df['experiment'].iloc[0]}, seed {df['seed'].iloc[0]}")
-    ax.legend(loc="lower right")
+    ax.legend(loc="lower right", fontsize=8)
     fig.tight_layout()
-    _save(fig, path)
+    return fig
 
 
-def rollout_plot(traj, path, title: str = "") -> None:
-    """Priorities, distance of the hand to its goal and joint torques over time (thesis Fig. 4.4)."""
-    fig, axes = plt.subplots(3, 1, figsize=(6.5, 7), sharex=True)
+def convergence_plot(df, path, baseline: float | None = None, baseline_feasible: bool = True,
+                     analytic: bool = False) -> None:
+    _save(convergence_figure(df, baseline, baseline_feasible, analytic), path)
+
+
+def rollout_figure(traj, limits=None, title: str = ""):
+    """Priorities, distance of the hand to its goal and joint torques over time (thesis Fig. 4.4);
+    with the limits table, torques as τ/τ_max against ±1. One colour and one full name per joint."""
+    fig, axes = plt.subplots(3, 1, figsize=(7, 8), sharex=True)
     t = traj["t"]
     for c in [c for c in traj.columns if c.startswith("alpha_")]:
         axes[0].plot(t, traj[c], label=c[len("alpha_"):])
@@ -40,12 +64,26 @@ def rollout_plot(traj, path, title: str = "") -> None:
     axes[0].legend(loc="upper right", fontsize=8)
     axes[1].plot(t, traj["goal_distance_m"])
     axes[1].set(ylabel="hand to goal (m)")
-    for c in [c for c in traj.columns if c.startswith("tau_")]:
-        axes[2].plot(t, traj[c], label=c[len("tau_"):].split("_")[-1], lw=1)
-    axes[2].set(ylabel="torque (N m)", xlabel="time (s)")
-    axes[2].legend(loc="upper right", fontsize=7, ncol=3, title="joint", title_fontsize=7)
+    joints = [c[len("tau_"):] for c in traj.columns if c.startswith("tau_")]
+    effort = dict(zip(limits["joint"], limits["effort_nm"])) if limits is not None else {}
+    colours = plt.get_cmap("tab20")
+    for k, joint in enumerate(joints):
+        tau = traj[f"tau_{joint}"] / effort[joint] if joint in effort else traj[f"tau_{joint}"]
+        axes[2].plot(t, tau, label=joint, lw=1, color=colours(k % 20))
+    if effort:
+        for bound in (-1, 1):
+            axes[2].axhline(bound, color="k", ls="--", lw=0.8)
+        axes[2].set(ylabel="torque / limit τ/τ_max", ylim=(-1.1, 1.1))
+    else:
+        axes[2].set(ylabel="torque (N m)")
+    axes[2].set(xlabel="time (s)")
+    axes[2].legend(loc="upper right", fontsize=6, ncol=3 if len(joints) > 8 else 2, title="joint", title_fontsize=7)
     fig.tight_layout()
-    _save(fig, path)
+    return fig
+
+
+def rollout_plot(traj, path, title: str = "", limits=None) -> None:
+    _save(rollout_figure(traj, limits, title), path)
 
 
 def com_path_panel(ax, traj, title: str = "CoM, sagittal plane") -> None:

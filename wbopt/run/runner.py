@@ -295,18 +295,22 @@ def _write_results(cfg, out_dir: Path, problem, opt, rows: list) -> None:
     stages = opt.stage_results() if hasattr(opt, "stage_results") else []
     for i, earlier in enumerate(stages[:-1]):  # each earlier stage's result (thesis Table 4.2: the bootstrap's)
         _write_best(out_dir, problem, earlier, f"_stage{i}", run_id)
-    baseline = None
+    baseline, baseline_feasible = None, True
     if cfg.get("baseline") is not None:
         x_base = baseline_params(cfg, problem)
         base = problem.evaluate(x_base)
-        baseline = base.fitness
+        baseline, baseline_feasible = base.fitness, base.feasible
         write_json(out_dir / "baseline.json", {"parameters": x_base.tolist(), **_evaluation_dict(base, names)})
     from wbopt.run.plots import convergence_plot, rollout_plot, standup_plot  # matplotlib only when writing results
 
-    convergence_plot(df, out_dir / "convergence.png", baseline=baseline)
+    convergence_plot(df, out_dir / "convergence.png", baseline=baseline, baseline_feasible=baseline_feasible,
+                     analytic=cfg.get("problem") is not None)
     if "best_trajectory" in record.tables:
+        verdict = "" if best["feasible"] else (f"\nINFEASIBLE (largest violation {best['max_violation']:.3g}): "
+                                               "the least violating evaluation")
         rollout_plot(record.tables["best_trajectory"][0], out_dir / "best_rollout.png",
-                     title=f"{cfg.experiment_name}, {cfg.optimizer.name}, seed {cfg.seed}: best φ = {best['fitness']:.4f}")
+                     title=f"{cfg.experiment_name}, {cfg.optimizer.name}, seed {cfg.seed}: best φ = "
+                           f"{best['fitness']:.4f}{verdict}", limits=record.tables["limits"][0])
     if "standup_trajectory" in record.tables:
         standup_plot(record.tables["standup_trajectory"][0], record.tables["limits"][0], best,
                      out_dir / "standup.png", title=f"{cfg.experiment_name}, {cfg.optimizer.name}, seed {cfg.seed}")
