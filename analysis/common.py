@@ -6,6 +6,8 @@ import os
 import tempfile
 from pathlib import Path
 
+from wbopt.run.summary import markdown_section, quartiles  # noqa: E402,F401 - shared by the scripts
+
 
 def _atomic(path: Path, suffix: str, write) -> None:
     path = Path(path)
@@ -33,23 +35,6 @@ def save_csv(df, path) -> None:
 
 def save_text(text: str, path) -> None:
     _atomic(path, Path(path).suffix or ".txt", lambda tmp: Path(tmp).write_text(text, encoding="utf-8"))
-
-
-def quartiles(values) -> tuple[float, float, float]:
-    """(q25, median, q75) ignoring NaN; all NaN if there is no value."""
-    import numpy as np
-
-    v = np.asarray(values, dtype=float)
-    if not np.isfinite(v).any():
-        return (np.nan,) * 3
-    q25, q50, q75 = np.nanpercentile(v, [25, 50, 75])
-    return float(q25), float(q50), float(q75)
-
-
-def markdown_section(title: str, header: list[str], rows: list[list[str]]) -> list[str]:
-    """A '### title' line and a Markdown table."""
-    return [f"### {title}", "", "| " + " | ".join(header) + " |", "|" + "---|" * len(header)] + \
-        ["| " + " | ".join(r) + " |" for r in rows] + [""]
 
 
 def dir_and_out(doc: str, argv=None):

@@ -1,14 +1,11 @@
-"""The comparison tables' statistics against values known in closed form (analysis/stats.py)."""
+"""The comparison tables' statistics against values known in closed form (wbopt.run.stats)."""
 
-import sys
 from math import comb
-from pathlib import Path
 
 import numpy as np
 import pytest
 
-sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "analysis"))
-from stats import holm, median_ci, pairwise_tests  # noqa: E402
+from wbopt.run.stats import holm, median_ci, pairwise_tests
 
 
 def test_holm_step_down_by_hand():
