@@ -16,7 +16,7 @@ experiment_name: ???
 seed: 1
 budget: 200          # rollouts the optimizer may spend
 baseline: null       # hand-tuned parameters (one per RBF weight), set by the experiment
-video: true          # arm runs end by rendering their best motion: best.mp4, best_filmstrip.png (wbopt.run.replay)
+video: true          # robot runs end by rendering their best motion: best.mp4, best_filmstrip.png (wbopt.run.replay)
 optimizer:           # merged into every optimizer/ choice
   restarts: 1        # independent restarts within the budget (1 = none); best feasible kept
   restart_schedule: split   # split: equal budgets; increasing: doubling budgets

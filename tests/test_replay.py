@@ -18,20 +18,24 @@ def tiny_run(tmp_path, experiment: str, *extra) -> "Path":  # noqa: F821
     return folder
 
 
-@pytest.mark.parametrize("experiment", ["jaco_wall", "icub_one_hand"])
+@pytest.mark.parametrize("experiment", ["jaco_wall", "icub_one_hand", "icub_standup_handtuned"])
 def test_the_video_shows_the_robot_moving(tmp_path, experiment):
     import imageio.v2 as imageio
 
     from wbopt.run.replay import replay_run
 
-    folder = tiny_run(tmp_path, experiment)
-    info = replay_run(folder, fps=10, width=160, height=120, frames=4)
-    assert info["frames"] == 21 and info["seconds"] == pytest.approx(1.99)  # t = 0, 0.1, …, 1.9 and the last step
+    seconds, fps = (4.0, 5) if experiment == "icub_standup_handtuned" else (2.0, 10)
+    if experiment == "icub_standup_handtuned":  # the floating iCub rising from its seat, MuJoCo's rollout
+        folder = tiny_run_args(tmp_path / experiment, [f"experiment={experiment}", f"standup.duration={seconds}"])
+    else:
+        folder = tiny_run(tmp_path, experiment)
+    info = replay_run(folder, fps=fps, width=160, height=120, frames=4)
+    assert info["frames"] == 21 and info["seconds"] == pytest.approx(seconds, abs=0.011)  # t = 0, 1/fps, …, T
     reader = imageio.get_reader(folder / "best.mp4", format="FFMPEG")
     frames = np.stack([f for f in reader])
     meta = reader.get_meta_data()
     reader.close()
-    assert frames.shape == (21, 120, 160, 3) and meta["fps"] == 10 and meta["duration"] > 1.5
+    assert frames.shape == (21, 120, 160, 3) and meta["fps"] == fps and meta["duration"] > 1.5
     first, last = frames[0].astype(float), frames[-1].astype(float)
     for frame in (first, last):  # not blank: sky, floor, robot and obstacle make a spread of colours
         assert frame.std() > 20 and len(np.unique(frame.reshape(-1, 3) // 32, axis=0)) >= 4
@@ -51,8 +55,7 @@ def test_replay_refuses_an_analytic_run_in_one_line(tmp_path):
     res = subprocess.run([sys.executable, "-m", "wbopt.run.replay", str(tmp_path)], capture_output=True,
                          text=True, timeout=300)
     assert res.returncode == 2 and res.stderr.strip().splitlines() == [
-        f"replay: error: {folder}: config.yaml='g06': only the arm experiments are replayed (an analytic "
-        "problem has no motion; the stand-up is not replayed yet)"]
+        f"replay: error: {folder}: config.yaml='g06': an analytic problem has no motion to replay"]
     assert main([str(tmp_path / "nothing")]) == 2
 
 

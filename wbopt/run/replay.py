@@ -14,7 +14,8 @@ URDF meshes are not drawn (MuJoCo cannot load the .dae files), so this shows the
 the constraints see, not the robot's skin. Writes RUN_DIR/best.mp4 (H.264 through
 imageio-ffmpeg) and RUN_DIR/best_filmstrip.png (`--frames` evenly spaced instants side by
 side, the time printed under none: the first is t = 0, the last t = T), both atomically.
-The floating-base stand-up has its own problem type and is not replayed yet.
+The floating-base stand-up is drawn the same way, with its seat, the floor at z = 0 and the
+CoM target as the green sphere.
 """
 
 from __future__ import annotations
@@ -79,14 +80,15 @@ class MotionRenderer:
         frames = np.array([data.oMf[f].translation.copy() for _, f in self.frame_links]).reshape(-1, 3)
         return joints, frames
 
-    def aim(self, postures) -> None:
-        """A fixed camera that sees every posture, the boxes and the goals."""
+    def aim(self, postures, floor: float | None = None) -> None:
+        """A fixed camera that sees every posture, the boxes and the goals; the floor at `floor` (m)
+        or just under the lowest point."""
         pts = [self.joint_positions(q)[0] for q in postures]
         pts += [np.array([b.center - b.half, b.center + b.half]) for b in self.boxes]
         pts += [g[None] for g in self.goals]
         allp = np.vstack(pts)
         lo, hi = allp.min(axis=0), allp.max(axis=0)
-        self.floor = float(lo[2]) - 0.02
+        self.floor = float(lo[2]) - 0.02 if floor is None else float(floor)
         self.camera.lookat[:] = 0.5 * (lo + hi)
         self.extent = float(np.linalg.norm(hi - lo))
         self.camera.distance = 1.1 * self.extent + 0.2
@@ -133,7 +135,7 @@ class MotionRenderer:
 
 
 def render_motion(robot, t, q, boxes=(), goals=(), extra_frames=(), fps: float = 20.0, width: int = 320,
-                  height: int = 240, azimuth: float = 45.0) -> Replay:
+                  height: int = 240, azimuth: float = 45.0, floor: float | None = None) -> Replay:
     """Frames every 1/fps s of the recorded motion (t, q), the last instant always included."""
     if not fps > 0:
         raise ConfigError("--fps", fps, "must be > 0")
@@ -141,7 +143,7 @@ def render_motion(robot, t, q, boxes=(), goals=(), extra_frames=(), fps: float =
     picks = np.unique(np.append(np.searchsorted(t, np.arange(t[0], t[-1], 1.0 / fps)), len(t) - 1))
     renderer = MotionRenderer(robot, boxes, goals, extra_frames, width, height, azimuth=azimuth)
     try:
-        renderer.aim(q[picks])
+        renderer.aim(q[picks], floor)
         frames = np.stack([renderer.draw(q[k]) for k in picks])
     finally:
         renderer.close()
@@ -188,24 +190,44 @@ def write_png(path: Path, image: np.ndarray) -> None:
     atomic_write(path, lambda tmp: imageio.imwrite(tmp, image, format="PNG"))
 
 
-def render_best(exp, x, folder: Path, fps: float = 20.0, width: int = 320, height: int = 240,
-                frames: int = 6, azimuth: float = 45.0) -> dict:
-    """Re-simulate parameters x of a built arm experiment; write best.mp4 and best_filmstrip.png in folder."""
+@dataclass
+class SceneBox:
+    """A box to draw: centre and half sizes (m)."""
+
+    center: np.ndarray
+    half: np.ndarray
+
+
+def _drawables(exp, traj) -> dict:
+    """What render_motion draws for an arm experiment or the stand-up."""
+    problem = exp.problem
+    if hasattr(problem, "plant"):  # the floating-base stand-up: its seat, the floor at z = 0, the CoM target
+        seat = problem.plant.model.geom("seat")
+        return {"boxes": [SceneBox(np.array(seat.pos), np.array(seat.size))], "goals": [problem.com_target],
+                "extra_frames": [], "floor": 0.0}
     from wbopt.tasks import FramePositionTask
 
+    tasks = [t for t in problem.controller.tasks if isinstance(t, FramePositionTask)]
+    return {"boxes": list(exp.scene.values()), "goals": [t.goal for t in tasks],
+            "extra_frames": [t.frame_id for t in tasks], "floor": None}
+
+
+def render_best(exp, x, folder: Path, fps: float = 20.0, width: int = 320, height: int = 240,
+                frames: int = 6, azimuth: float = 45.0) -> dict:
+    """Re-simulate parameters x of a built experiment; write best.mp4 and best_filmstrip.png in folder."""
     traj = exp.problem.simulate(x)
-    tasks = [t for t in exp.problem.controller.tasks if isinstance(t, FramePositionTask)]
-    replay = render_motion(exp.robot, traj.t, traj.q, boxes=exp.scene.values(), goals=[t.goal for t in tasks],
-                           extra_frames=[t.frame_id for t in tasks], fps=fps, width=width, height=height,
-                           azimuth=azimuth)
+    if getattr(traj, "q", None) is None or len(traj.q) == 0:
+        raise ConfigError("best.json parameters", "-", "the rollout recorded no configurations to draw")
+    replay = render_motion(exp.robot, traj.t, traj.q, fps=fps, width=width, height=height, azimuth=azimuth,
+                           **_drawables(exp, traj))
     write_video(Path(folder) / "best.mp4", replay.frames, fps)
     write_png(Path(folder) / "best_filmstrip.png", filmstrip(replay, frames))
     return {"folder": str(folder), "frames": len(replay.frames), "seconds": float(replay.t[-1] - replay.t[0])}
 
 
 def is_replayable(cfg) -> bool:
-    """Arm experiments (tasks mixed by priorities) have a motion to draw."""
-    return cfg.get("problem") is None and cfg.get("standup") is None
+    """Robot experiments have a motion to draw; analytic problems have none."""
+    return cfg.get("problem") is None
 
 
 def replay_run(folder: Path, fps: float = 20.0, width: int = 320, height: int = 240, frames: int = 6,
@@ -220,8 +242,7 @@ def replay_run(folder: Path, fps: float = 20.0, width: int = 320, height: int = 
     cfg = OmegaConf.load(folder / "config.yaml")
     validate_config(cfg)  # someone else's folder: allowed targets only, before building anything
     if not is_replayable(cfg):
-        raise ConfigError("config.yaml", cfg.get("experiment_name"), "only the arm experiments are replayed "
-                          "(an analytic problem has no motion; the stand-up is not replayed yet)")
+        raise ConfigError("config.yaml", cfg.get("experiment_name"), "an analytic problem has no motion to replay")
     best = json.loads((folder / "best.json").read_text())
     exp = build_experiment(cfg)
     x = np.asarray(best["parameters"], float)
