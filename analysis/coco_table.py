@@ -54,7 +54,8 @@ def hitting_times(root: Path) -> pd.DataFrame:
                 for k, target in zip(range(2, -7, -1), TARGETS):
                     hit = np.flatnonzero(arr[:, 1] <= target)
                     out.append({"method": method, "function": func, "dimension": dim, "run": run, "k": k,
-                                "evaluations": arr[hit[0], 0] if hit.size else np.nan})
+                                "evaluations": arr[hit[0], 0] if hit.size else np.nan,
+                                "spent": arr[-1, 0]})  # the run's last logged f + g count
     return pd.DataFrame(out)
 
 
@@ -76,9 +77,10 @@ def ecdf_plot(hits: pd.DataFrame, path: Path) -> None:
 
     dims = sorted(hits["dimension"].unique())
     fig, axes = plt.subplots(1, len(dims), figsize=(4.2 * len(dims), 3.6), squeeze=False, sharey=True)
-    grid = np.logspace(0, 4, 200)
     for ax, dim in zip(axes[0], dims):
-        for method, g in hits[hits["dimension"] == dim].groupby("method"):
+        sub = hits[hits["dimension"] == dim]
+        grid = np.logspace(0, np.log10(max(sub["spent"].max() / dim, 1.0)), 200)  # up to the budget spent, not beyond
+        for method, g in sub.groupby("method"):
             e = g["evaluations"].to_numpy() / dim
             ax.step(grid, [np.mean(e <= b) for b in grid], where="post", label=method)
         ax.set(xscale="log", title=f"bbob-constrained, {dim}-D", xlabel="(f + g evaluations) / dimension")
