@@ -83,8 +83,8 @@ def _band(ax, series: list, label: str) -> None:
         warnings.simplefilter("ignore", RuntimeWarning)
         q = np.nanpercentile(M, [25, 50, 75], axis=0)
     x = np.arange(1, n + 1)
-    ax.plot(x, q[1], label=label)
-    ax.fill_between(x, q[0], q[2], alpha=0.2)
+    line, = ax.plot(x, q[1], label=f"{label}: median")
+    ax.fill_between(x, q[0], q[2], alpha=0.2, color=line.get_color(), lw=0, label=f"{label}: interquartile range")
 
 
 def plot_b(curves: dict, exp: str, path: Path) -> None:

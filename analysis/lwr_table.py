@@ -78,9 +78,11 @@ def plot(curves: dict, path: Path) -> None:
         M = np.array([np.concatenate([c, np.full(n - len(c), c[-1])]) for c in cs])
         x = np.arange(1, n + 1)
         mean, sd = M.mean(axis=0), M.std(axis=0, ddof=1) if len(cs) > 1 else np.zeros(n)
-        ax.plot(x, mean, label=f"{controller} ({len(cs)} runs)")
-        ax.fill_between(x, mean - sd, mean + sd, alpha=0.2)
-    ax.set(xlabel="evaluations", ylabel="best fitness so far (collision = −1)", title="LWR under the plate (§4.1.4)")
+        line, = ax.plot(x, mean, label=f"{controller}: mean of {len(cs)} runs")
+        ax.fill_between(x, np.maximum(mean - sd, -1.0), np.minimum(mean + sd, 0.0), alpha=0.2, lw=0,
+                        color=line.get_color(), label=f"{controller}: mean ± sd, clipped to φ ∈ [−1, 0]")
+    ax.set(xlabel="evaluations (rollouts)", ylabel="best fitness so far (collision = −1)",
+           title="LWR under the plate (§4.1.4)", ylim=(-1.02, 0.02))
     ax.legend()
     fig.tight_layout()
     save_figure(fig, path)

@@ -73,8 +73,9 @@ def fig_4_2(exp: str, runs: pd.DataFrame, path: Path) -> None:
         M = _pad(curves)
         x = np.arange(1, M.shape[1] + 1)
         mean, sd = _mean_sd(M)
-        line, = ax.plot(x, mean, label=f"{_group_label(g, runs)}: mean ± sd over {len(M)} seeds")
-        ax.fill_between(x, mean - sd, mean + sd, color=line.get_color(), alpha=0.2, lw=0)
+        line, = ax.plot(x, mean, label=f"{_group_label(g, runs)}: mean over {len(M)} seeds")
+        ax.fill_between(x, np.maximum(mean - sd, floor), np.minimum(mean + sd, 0.0), color=line.get_color(),
+                        alpha=0.2, lw=0, label="± sd (clipped to the φ range)")
     if runs["baseline_phi"].notna().any():
         base = float(runs["baseline_phi"].median())
         ax.axhline(base, color="k", ls="--", label=f"hand-tuned φ = {base:.4f}")

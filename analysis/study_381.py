@@ -115,8 +115,8 @@ def plot(curves: dict, path: Path) -> None:
                 warnings.simplefilter("ignore", RuntimeWarning)
                 q = np.nanpercentile(M, [25, 50, 75], axis=0)
             x = np.arange(1, n + 1)
-            ax.plot(x, q[1], label=method)
-            ax.fill_between(x, q[0], q[2], alpha=0.2)
+            line, = ax.plot(x, q[1], label=f"{method}: median")
+            ax.fill_between(x, q[0], q[2], alpha=0.2, color=line.get_color(), lw=0, label=f"{method}: IQR")
         if prob in ROBOT_BENCHMARKS:
             ax.set(title=prob, xlabel="evaluations", ylabel="best feasible φ")
         else:

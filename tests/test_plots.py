@@ -49,3 +49,17 @@ def test_torques_against_their_limits_one_colour_and_name_per_joint():
                 for line in curves}) == 6
     assert np.allclose(curves[-1].get_ydata(), 6 * t / 10)  # τ/τ_max
     assert sorted(line.get_ydata()[0] for line in ax.get_lines() if line.get_linestyle() == "--") == [-1, 1]
+
+
+def test_the_comparison_names_its_bands_and_keeps_phi_in_range():
+    from wbopt.run.summary import convergence_figure
+
+    rows = []
+    for run, offset in (("a", 0.0), ("b", 0.2)):
+        df = evaluations(np.array([True] * 5), np.array([-0.9, -0.7, -0.6, -0.5, -0.45]) + offset)
+        rows.append(df.assign(run_id=run))
+    evals = pd.concat(rows, ignore_index=True)
+    summary = pd.DataFrame({"experiment": ["jaco_wall"], "baseline": [np.nan], "baseline_feasible": [True]})
+    ax = convergence_figure(evals, summary).axes[0]
+    assert legend(ax) == ["cca: median of 2 runs", "cca: interquartile range"]
+    assert np.allclose(ax.get_ylim(), (-1.02, 0.02))

@@ -129,15 +129,20 @@ def convergence_figure(evals: pd.DataFrame, summary: pd.DataFrame):
             wide = g.assign(best=g["best_fitness"].fillna(NO_FEASIBLE)).pivot_table(
                 index="eval", columns="run_id", values="best").ffill()
             q = wide.quantile([0.25, 0.5, 0.75], axis=1).T
-            ax.plot(q.index, q[0.5], label=f"{method} (median, {wide.shape[1]} runs)")
-            ax.fill_between(q.index, q[0.25], q[0.75], alpha=0.25)
+            line, = ax.plot(q.index, q[0.5], label=f"{method}: median of {wide.shape[1]} runs")
+            ax.fill_between(q.index, q[0.25], q[0.75], alpha=0.25, color=line.get_color(), lw=0,
+                            label=f"{method}: interquartile range")
         rows = summary[(summary["experiment"] == exp) & summary["baseline"].notna()]
         if len(rows) and "handtuned" not in sub["method"].unique():
             if rows["baseline_feasible"].iloc[0]:
                 ax.axhline(rows["baseline"].iloc[0], color="k", ls="--", label="hand-tuned")
             else:  # an infeasible profile is no reference to beat
                 ax.plot([], [], " ", label=f"hand-tuned: infeasible (φ = {rows['baseline'].iloc[0]:.3f}), not drawn")
-        ax.set(title=exp, xlabel="evaluations (rollouts)", ylabel="best feasible fitness φ (none yet: −1)")
+        ax.set(title=exp, xlabel="evaluations (rollouts of the robot experiments)",
+               ylabel="best feasible fitness φ (none yet: −1)")
+        finite = sub["fitness"][np.isfinite(sub["fitness"])]
+        if len(finite) and finite.between(-1.0, 0.0).all():  # a robot's φ ∈ [−1, 0]: bands stay inside it
+            ax.set_ylim(-1.02, 0.02)
         ax.legend(loc="lower right")
     fig.tight_layout()
     return fig
