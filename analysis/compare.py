@@ -17,9 +17,9 @@ import sys
 from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))  # run as a script
-from common import save_csv, save_figure, save_text  # noqa: E402
+from common import save_figure  # noqa: E402
 
-from wbopt.run.summary import convergence_figure, load_runs, markdown, pairwise, summarize  # noqa: E402
+from wbopt.run.summary import convergence_figure, load_runs, pairwise, summarize, write_tables  # noqa: E402
 
 
 def main(argv=None) -> int:
@@ -35,11 +35,7 @@ def main(argv=None) -> int:
         return 1
     summary = summarize(runs)
     pairs = pairwise(runs)
-    save_csv(summary, out / "summary.csv")
-    save_csv(pairs, out / "pairwise.csv")
-    text = markdown(summary, pairs)
-    save_text(text + "\n", out / "summary.md")
-    print(text)
+    print(write_tables(summary, pairs, out))
     failed = runs[runs["status"] != "done"]
     if len(failed):
         print(f"{len(failed)} run(s) not done: " + ", ".join(failed["folder"]))

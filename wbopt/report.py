@@ -23,10 +23,9 @@ import os
 import sys
 from pathlib import Path
 
-import numpy as np
 import pandas as pd
 
-from wbopt.run.summary import convergence_figure, load_runs, markdown, pairwise, summarize
+from wbopt.run.summary import convergence_figure, load_runs, pairwise, summarize, write_tables
 from wbopt.run.tables import atomic_write
 
 ERROR_TRAP = """
@@ -146,11 +145,9 @@ def build_report(root: Path, out: Path) -> dict:
     page = (f'<!DOCTYPE html><html lang="en"><head><meta charset="utf-8"><title>wbopt report</title>'
             f"<style>{STYLE}</style>{ERROR_TRAP}</head><body>" + "\n".join(body) + SELF_CHECK + "</body></html>\n")
     atomic_write(out, lambda tmp: Path(tmp).write_text(page, encoding="utf-8"))
-    atomic_write(out.parent / "summary.csv", lambda tmp: summary.to_csv(tmp, index=False))
-    atomic_write(out.parent / "pairwise.csv", lambda tmp: pairs.to_csv(tmp, index=False))
-    atomic_write(out.parent / "summary.md", lambda tmp: Path(tmp).write_text(markdown(summary, pairs) + "\n"))
+    write_tables(summary, pairs, out.parent)
     return {"report": str(out), "experiments": int(summary["experiment"].nunique()), "runs": len(done),
-            "videos": int(np.sum([(root / f / "best.mp4").is_file() for f in done["folder"]]))}
+            "videos": sum((root / f / "best.mp4").is_file() for f in done["folder"])}
 
 
 def main(argv=None) -> int:

@@ -50,6 +50,7 @@ class BestRecord:
     evaluation: Evaluation
     fields: dict = field(default_factory=dict)
     tables: dict = field(default_factory=dict)
+    trajectory: object = None  # the re-simulated rollout itself (not written; the replay draws it)
 
 
 class BlackBox(Protocol):
@@ -129,7 +130,7 @@ class RolloutProblem:
         return BestRecord(self.assess(traj), {"final_errors_m": self.final_errors(traj),
                                               "fitness_floor": self.fitness.floor},
                           {"best_trajectory": (self.trajectory_table(traj), ("parquet", "csv")),
-                           "limits": (limits_table(self.rollout.robot), ("csv",))})
+                           "limits": (limits_table(self.rollout.robot), ("csv",))}, traj)
 
     def trajectory_table(self, tr) -> pd.DataFrame:
         """Per control step: t (s), α_i, q (deg), τ (N m), hand position and goal distance (m)."""

@@ -184,7 +184,7 @@ class StandUpProblem:
                   "com_target_m": self.com_target.tolist(),
                   "fitness_floor": self.fall_fitness}
         return BestRecord(ev, fields, {"standup_trajectory": (self.trajectory_table(traj), ("parquet", "csv")),
-                                       "limits": (limits_table(self.robot), ("csv",))})
+                                       "limits": (limits_table(self.robot), ("csv",))}, traj)
 
     @staticmethod
     def standing_time(traj, tolerance: float = 0.01):

@@ -198,7 +198,7 @@ class SceneBox:
     half: np.ndarray
 
 
-def _drawables(exp, traj) -> dict:
+def _drawables(exp) -> dict:
     """What render_motion draws for an arm experiment or the stand-up."""
     problem = exp.problem
     if hasattr(problem, "plant"):  # the floating-base stand-up: its seat, the floor at z = 0, the CoM target
@@ -213,13 +213,14 @@ def _drawables(exp, traj) -> dict:
 
 
 def render_best(exp, x, folder: Path, fps: float = 20.0, width: int = 320, height: int = 240,
-                frames: int = 6, azimuth: float = 45.0) -> dict:
-    """Re-simulate parameters x of a built experiment; write best.mp4 and best_filmstrip.png in folder."""
-    traj = exp.problem.simulate(x)
+                frames: int = 6, azimuth: float = 45.0, traj=None) -> dict:
+    """Draw parameters x of a built experiment (their rollout `traj` when the caller already has it,
+    else re-simulated); write best.mp4 and best_filmstrip.png in folder."""
+    traj = exp.problem.simulate(x) if traj is None else traj
     if getattr(traj, "q", None) is None or len(traj.q) == 0:
         raise ConfigError("best.json parameters", "-", "the rollout recorded no configurations to draw")
     replay = render_motion(exp.robot, traj.t, traj.q, fps=fps, width=width, height=height, azimuth=azimuth,
-                           **_drawables(exp, traj))
+                           **_drawables(exp))
     write_video(Path(folder) / "best.mp4", replay.frames, fps)
     write_png(Path(folder) / "best_filmstrip.png", filmstrip(replay, frames))
     return {"folder": str(folder), "frames": len(replay.frames), "seconds": float(replay.t[-1] - replay.t[0])}

@@ -161,9 +161,9 @@ def _run_locked(cfg: DictConfig, out_dir: Path, controller: str | None) -> str:
             opt.close()  # threads of the method (slsqp) end with the run, however it ends
             if pool is not None:
                 pool.close()
-        _write_results(cfg, out_dir, problem, opt, rows)
+        record = _write_results(cfg, out_dir, problem, opt, rows)
         if cfg.get("video", True):
-            _write_video(cfg, exp, out_dir, opt.result.x)
+            _write_video(cfg, exp, out_dir, opt.result.x, record.trajectory)
     except Exception as exc:  # noqa: BLE001 - a failed run is recorded, never lost
         if rows:
             write_table(_ordered(pd.DataFrame(rows)), out_dir / "evaluations")
@@ -257,7 +257,7 @@ def _ordered(df: pd.DataFrame) -> pd.DataFrame:
     return df[EVALUATION_COLUMNS + [c for c in df.columns if c not in EVALUATION_COLUMNS]]
 
 
-def _write_video(cfg, exp, out_dir: Path, x) -> None:
+def _write_video(cfg, exp, out_dir: Path, x, traj) -> None:
     """best.mp4 and best_filmstrip.png (wbopt.run.replay); a machine that cannot render says so and goes on."""
     import mujoco
 
@@ -266,7 +266,7 @@ def _write_video(cfg, exp, out_dir: Path, x) -> None:
     if not is_replayable(cfg):
         return
     try:
-        render_best(exp, x, out_dir)
+        render_best(exp, x, out_dir, traj=traj)  # the rollout _write_best just re-simulated
     except (mujoco.FatalError, ImportError, RuntimeError, OSError) as exc:  # no GL or ffmpeg here; results stand
         log.warning("no video of the best motion (video=false turns it off): %s", " ".join(str(exc).split())[:300])
 
@@ -285,7 +285,8 @@ def _write_best(out_dir: Path, problem, res, suffix: str, run_id: str):
     return best, record
 
 
-def _write_results(cfg, out_dir: Path, problem, opt, rows: list) -> None:
+def _write_results(cfg, out_dir: Path, problem, opt, rows: list):
+    """Tables, best.json (re-simulated) and the figures; returns the best's record."""
     df = _ordered(pd.DataFrame(rows))
     write_table(df, out_dir / "evaluations")
     names = problem.constraint_names
@@ -314,3 +315,4 @@ def _write_results(cfg, out_dir: Path, problem, opt, rows: list) -> None:
     if "standup_trajectory" in record.tables:
         standup_plot(record.tables["standup_trajectory"][0], record.tables["limits"][0], best,
                      out_dir / "standup.png", title=f"{cfg.experiment_name}, {cfg.optimizer.name}, seed {cfg.seed}")
+    return record

@@ -79,6 +79,17 @@ def summarize(runs: pd.DataFrame) -> pd.DataFrame:
     return pd.DataFrame(out)
 
 
+def write_tables(summary: pd.DataFrame, pairs: pd.DataFrame, folder: Path) -> str:
+    """summary.csv, pairwise.csv and summary.md (the Markdown tables, also returned) in folder, atomically."""
+    from wbopt.run.tables import atomic_write
+
+    text = markdown(summary, pairs)
+    atomic_write(folder / "summary.csv", lambda tmp: summary.to_csv(tmp, index=False))
+    atomic_write(folder / "pairwise.csv", lambda tmp: pairs.to_csv(tmp, index=False))
+    atomic_write(folder / "summary.md", lambda tmp: Path(tmp).write_text(text + "\n", encoding="utf-8"))
+    return text
+
+
 def pairwise(runs: pd.DataFrame) -> pd.DataFrame:
     """Mann–Whitney and K-S between every two methods of an experiment, Holm within the experiment."""
     done = runs[runs["status"] == "done"]
