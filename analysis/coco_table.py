@@ -113,12 +113,12 @@ def main(argv=None) -> int:
         print(f"coco_table: no COCO data below {args.out}/exdata", file=sys.stderr)
         return 1
     tab = table(hits, [int(b) for b in args.multiples.split(",")])
-    save_csv(tab, args.out / "coco_table.csv")
     cols = [c for c in tab.columns if c.startswith("reached")]
-    print("| method | dimension | runs | " + " | ".join(cols) + " |")
-    print("|---|---|---|" + "---|" * len(cols))
-    for _, r in tab.sort_values(["dimension", "method"]).iterrows():
-        print(f"| {r['method']} | {r['dimension']} | {r['problems']} | " + " | ".join(f"{r[c]:.3f}" for c in cols) + " |")
+    lines = ["| method | dimension | runs | " + " | ".join(cols) + " |", "|---|---|---|" + "---|" * len(cols)]
+    lines += [f"| {r['method']} | {r['dimension']} | {r['problems']} | " + " | ".join(f"{r[c]:.3f}" for c in cols) + " |"
+              for _, r in tab.sort_values(["dimension", "method"]).iterrows()]
+    save_csv(tab, args.out / "coco_table.csv", "\n".join(lines))
+    print("\n".join(lines))
     ecdf_plot(hits, args.out / "coco_ecdf.png")
     if args.cocopp:
         print(f"cocopp report: {cocopp_report(args.out)}")

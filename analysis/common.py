@@ -29,8 +29,12 @@ def save_figure(fig, path, dpi: int = 100) -> None:
     plt.close(fig)
 
 
-def save_csv(df, path) -> None:
+def save_csv(df, path, markdown: str | None = None) -> None:
+    """df as path (CSV) and its Markdown copy beside it (path with .md): the script's formatted
+    tables when it has them, else pandas' to_markdown of df."""
     _atomic(path, ".csv", lambda tmp: df.to_csv(tmp, index=False))
+    text = df.to_markdown(index=False, floatfmt=".6g") if markdown is None else markdown
+    save_text(text.rstrip("\n") + "\n", Path(path).with_suffix(".md"))
 
 
 def save_text(text: str, path) -> None:

@@ -134,8 +134,9 @@ def main(argv=None) -> int:
         print(f"icub_safety: no finished iCub runs below {root}", file=sys.stderr)
         return 1
     summary = summarize(runs)
-    save_csv(summary, out / "icub_safety.csv")
-    print(markdown(summary))
+    text = markdown(summary)
+    save_csv(summary, out / "icub_safety.csv", text)
+    print(text)
     for exp in sorted(runs["experiment"].unique()):
         plot_b(curves, exp, out / f"{exp}_fig_B.png")
         best = plot_best(runs, exp, out / f"{exp}_best.png")

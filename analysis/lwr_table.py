@@ -95,8 +95,9 @@ def main(argv=None) -> int:
         print(f"lwr_table: no finished lwr_table runs below {root}", file=sys.stderr)
         return 1
     summary, p = summarize(runs)
-    save_csv(summary, out / "lwr_table.csv")
-    print(markdown(summary, p))
+    text = markdown(summary, p)
+    save_csv(summary, out / "lwr_table.csv", text)
+    print(text)
     plot(curves, out / "lwr_table.png")
     return 0
 

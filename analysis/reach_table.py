@@ -39,7 +39,7 @@ import pandas as pd
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))  # run as a script
 from common import (finished_runs, fitness_floor, markdown_section, quartiles, run_controller,  # noqa: E402
-                    save_csv, save_text)
+                    save_csv)
 
 DEFAULT_TOL, ICUB_TOL = 0.02, 0.03  # m
 DASH = "—"
@@ -238,8 +238,7 @@ def main(argv=None) -> int:
         return 1
     summary = summarize(runs, tolerances)
     text = markdown(summary)
-    save_csv(summary, out / "reach_table.csv")
-    save_text(text + "\n", out / "reach_table.md")
+    save_csv(summary, out / "reach_table.csv", text)
     print(text)
     return 0
 

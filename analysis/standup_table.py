@@ -24,7 +24,7 @@ import numpy as np
 import pandas as pd
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))  # run as a script
-from common import dir_and_out, finished_runs, markdown_section, quartiles, save_csv, save_figure, save_text  # noqa: E402
+from common import dir_and_out, finished_runs, markdown_section, quartiles, save_csv, save_figure  # noqa: E402
 
 TERMS = ("com_error_sum_m", "effort_sum_n2m2", "backward_sum_m")
 LABELS = ("CoM error", "effort penalty", "backward penalty")
@@ -148,10 +148,9 @@ def main(argv=None) -> int:
         return 1
     norm = normalized(runs, hand[1]["terms"])
     summary = summary_rows(norm)
-    save_csv(runs.merge(norm, on="seed"), out / "standup_table.csv")
-    save_csv(summary, out / "standup_summary.csv")
     text = markdown(summary, runs)
-    save_text(text, out / "standup_table.md")
+    save_csv(runs.merge(norm, on="seed"), out / "standup_table.csv", text)
+    save_csv(summary, out / "standup_summary.csv")
     print(text)
     figure(hand, runs, out / "standup_figs.png")
     return 0

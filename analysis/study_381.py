@@ -133,8 +133,9 @@ def main(argv=None) -> int:
         print(f"study_381: no finished benchmark runs below {root}", file=sys.stderr)
         return 1
     summary = summarize(runs)
-    save_csv(summary, out / "study_381.csv")
-    print(markdown(summary))
+    text = markdown(summary)
+    save_csv(summary, out / "study_381.csv", text)
+    print(text)
     plot(curves, out / "study_381.png")
     return 0
 

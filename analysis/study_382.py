@@ -19,7 +19,7 @@ import numpy as np
 import pandas as pd
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))  # run as a script
-from common import dir_and_out, finished_runs, markdown_section, save_csv, save_text  # noqa: E402
+from common import dir_and_out, finished_runs, markdown_section, save_csv  # noqa: E402
 from study_381 import add_quartiles, cell, plot, settling_time  # noqa: E402
 
 TARGETS = (1e-2, 1e-4)
@@ -95,9 +95,8 @@ def main(argv=None) -> int:
         print(f"study_382: no finished analytic runs below {root}", file=sys.stderr)
         return 1
     summary = summarize(runs)
-    save_csv(summary, out / "study_382.csv")
     text = markdown(summary)
-    save_text(text + "\n", out / "study_382.md")
+    save_csv(summary, out / "study_382.csv", text)
     print(text)
     plot(curves, out / "study_382.png")
     return 0

@@ -20,7 +20,7 @@ import numpy as np
 import pandas as pd
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))  # run as a script
-from common import finished_runs, markdown_section, quartiles, save_csv, save_text  # noqa: E402
+from common import finished_runs, markdown_section, quartiles, save_csv  # noqa: E402
 
 
 def load(root: Path, at: int) -> pd.DataFrame:
@@ -84,9 +84,8 @@ def main(argv=None) -> int:
         print(f"surrogate_table: no finished robot runs below {args.dir}", file=sys.stderr)
         return 1
     summary = summarize(runs, args.reference, args.at)
-    save_csv(summary, out / "surrogate_table.csv")
     text = markdown(summary, args.reference, args.at)
-    save_text(text + "\n", out / "surrogate_table.md")
+    save_csv(summary, out / "surrogate_table.csv", text)
     print(text)
     return 0
 

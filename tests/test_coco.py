@@ -25,6 +25,7 @@ def test_coco_run_and_table(tmp_path):
     assert tab["reached@10d"].le(tab["reached@100d"]).all() and tab["reached@100d"].between(0, 1).all()
     # the f1 sphere-like problem: at least the coarsest target (10²) is reached by both
     assert (tab["reached@100d"] > 0).all()
+    assert (tmp_path / "coco_table.md").read_text() in res.stdout  # the printed table, kept beside the CSV
     # cocopp's report compares the two: one comparison folder whose figure page names both
     assert (tmp_path / "ppdata" / "index.html").is_file()
     (pages,) = [list(d.glob("ppfigs.html")) for d in (tmp_path / "ppdata").iterdir() if d.is_dir()]

@@ -101,6 +101,7 @@ def test_safety_study_end_to_end(tmp_path):
                          capture_output=True, text=True, timeout=300)
     assert res.returncode == 0, res.stderr
     s = pd.read_csv(out / "icub_safety.csv").set_index(["experiment", "method"])
+    assert (out / "icub_safety.md").read_text() in res.stdout + "\n"  # the printed tables, kept beside the CSV
     assert (s["runs"] == 2).all() and (s["source"] == "verify").all()
     for e in ("icub_one_hand", "icub_two_hands"):  # cca from the feasible start never holds an infeasible point
         assert s.loc[(e, "cca"), "runs_best_violates"] == 0 and s.loc[(e, "cca"), "runs_incumbent_ever_infeasible"] == 0

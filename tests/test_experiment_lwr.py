@@ -130,6 +130,7 @@ def test_lwr_table_study_end_to_end(tmp_path):
         assert s.loc[c, "fitness_mean"] == pytest.approx(np.mean(finals[c]), abs=1e-12)
     assert s["ks_p_value"].iloc[0] == pytest.approx(ks_2samp(finals["uf"], finals["ghc"]).pvalue, abs=1e-12)
     assert "Kolmogorov" in res.stdout and (tmp_path / "lwr_table.png").stat().st_size > 1000
+    assert (tmp_path / "lwr_table.md").read_text() in res.stdout + "\n"  # the printed table, kept beside the CSV
 
 
 def test_rb_benchmarks_through_study_381(tmp_path):
@@ -144,7 +145,7 @@ def test_rb_benchmarks_through_study_381(tmp_path):
     # every method starts from the feasible all-zero priorities; cca never leaves the feasible set
     assert s.loc[("rb1", "cca"), "m2_median"] == 0.0 and s.loc[("rb2", "cca"), "m2_median"] == 0.0
     assert s["m1_median"].isna().all() and s["m4_median"].between(-1, 0).all()
-    assert "### rb1 (robot benchmark" in res.stdout
+    assert "### rb1 (robot benchmark" in res.stdout and "### rb1 (robot benchmark" in (tmp_path / "study_381.md").read_text()
     for best in out.rglob("best.json"):
         b = json.loads(best.read_text())
         assert len(b["constraints"]) in (33, 51)

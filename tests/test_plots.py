@@ -63,3 +63,40 @@ def test_the_comparison_names_its_bands_and_keeps_phi_in_range():
     ax = convergence_figure(evals, summary).axes[0]
     assert legend(ax) == ["cca: median of 2 runs", "cca: interquartile range"]
     assert np.allclose(ax.get_ylim(), (-1.02, 0.02))
+
+
+def test_joint_angles_in_their_range_and_the_hand_path_against_the_obstacle():
+    t = np.linspace(0, 1, 11)
+    traj = pd.DataFrame({"t": t, "alpha_hand": t, "goal_distance_m": 1 - t,
+                         "tau_a": t, "tau_b": t, "tau_c": t,
+                         "q_a_deg": -90 + 180 * t, "q_b_deg": 10 * t, "q_c_deg": 5 * t,
+                         "hand_x_m": 0.2 + 0.4 * t, "hand_y_m": 0.3 - 0.3 * t, "hand_z_m": 0.8 - 0.1 * t,
+                         **{f"goal_{a}_m": v for a, v in zip("xyz", (0.6, 0.0, 0.7))}})
+    limits = pd.DataFrame({"joint": ["a", "b", "c"], "lower_deg": [-90.0, 0.0, -np.inf],
+                           "upper_deg": [90.0, 20.0, np.inf], "effort_nm": [1.0] * 3})
+    scene = pd.DataFrame({"name": ["wall"], "center_x_m": [0.5], "center_y_m": [0.125], "center_z_m": [0.725],
+                          "half_x_m": [0.01], "half_y_m": [0.175], "half_z_m": [0.275]})
+    fig = rollout_figure(traj, limits, scene=scene)
+    joints, above, side = fig.axes[3], fig.axes[4], fig.axes[5]
+    curves = [line for line in joints.get_lines() if line.get_linestyle() == "-"]
+    assert len(curves) == 2  # c has no finite range: named, not drawn
+    assert np.allclose(curves[0].get_ydata(), t) and np.allclose(curves[1].get_ydata(), t / 2)
+    assert [x.get_text() for x in joints.texts] == ["not drawn, no finite range: c"]
+    (wall,) = above.patches
+    assert np.allclose(wall.get_xy(), (0.49, -0.05)) and np.allclose((wall.get_width(), wall.get_height()), (0.02, 0.35))
+    (wall,) = side.patches
+    assert np.allclose(wall.get_xy(), (0.49, 0.45)) and np.allclose(wall.get_height(), 0.55)
+    assert legend(side) == ["obstacle", "hand", "start", "goal"]
+    goal = [line for line in side.get_lines() if line.get_label() == "goal"][0]
+    assert (goal.get_xdata()[0], goal.get_ydata()[0]) == (0.6, 0.7)
+    assert above.get_xlabel() == "x (m)" and above.get_ylabel() == "y (m)" and side.get_ylabel() == "z (m)"
+
+
+def test_an_analytic_problem_is_drawn_as_log_gap_to_its_optimum():
+    df = evaluations(np.array([True, False, True, True]), np.array([-30.0, -20.0, -25.0, -24.0]))
+    df["best_fitness"] = [-30.0, -30.0, -25.0, -24.0]  # the runner carries the best over infeasible rows
+    ax = convergence_figure(df, analytic=True, f_star=24.0).axes[0]
+    assert ax.get_yscale() == "log" and ax.get_xlabel() == "evaluations"
+    (best,) = [line for line in ax.get_lines() if line.get_label() == "cca (best feasible)"]
+    assert np.allclose(best.get_ydata(), [6.0, 6.0, 1.0, 1e-12])  # reaching f* shows at the floor
+    assert np.allclose(ax.collections[1].get_offsets()[:, 1], [1e-12])  # infeasible below f*: at the floor

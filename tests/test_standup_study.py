@@ -54,6 +54,8 @@ def test_table_4_2_normalizes_by_the_hand_tuned_run(study, tmp_path):
     assert summary.loc["constrained", "backward_median"] == pytest.approx(best["backward_sum_m"] / b_max)
     assert summary.loc["unconstrained", "com_error_thesis"] == 0.806484
     assert "Table 4.2" in res.stdout and (tmp_path / "standup_table.md").read_text() in res.stdout + "\n"
+    md = (tmp_path / "standup_summary.md").read_text()  # pandas' to_markdown of the summary CSV
+    assert md.splitlines()[0].startswith("| solution ") and md.count("\n| ") == len(summary)  # a row per solution below the rule
     from PIL import Image
 
     with Image.open(tmp_path / "standup_figs.png") as im:

@@ -54,7 +54,7 @@ def test_run_folders_and_schema(two_sweeps):
     for d in dirs:
         for name in ("config.yaml", "evaluations.parquet", "evaluations.csv", "constraints.csv", "best.json",
                      "status.json", "baseline.json", "convergence.png", "best_trajectory.parquet",
-                     "best_trajectory.csv", "best_rollout.png", "limits.csv"):
+                     "best_trajectory.csv", "best_rollout.png", "limits.csv", "scene.csv"):
             assert (d / name).is_file(), (d, name)
         assert json.loads((d / "status.json").read_text())["status"] == "done"
         df = pd.read_parquet(d / "evaluations.parquet")
@@ -77,6 +77,14 @@ def test_run_folders_and_schema(two_sweeps):
         assert len(traj) == int(round(DURATION / 0.01)) and traj[["alpha_ee", "alpha_link4", "alpha_posture"]].stack().between(0, 1).all()
         hand = traj[["hand_x_m", "hand_y_m", "hand_z_m"]].to_numpy() - best_goal(d)
         np.testing.assert_allclose(np.linalg.norm(hand, axis=1), traj["goal_distance_m"], atol=1e-12)
+        assert (traj[["goal_x_m", "goal_y_m", "goal_z_m"]].to_numpy() == best_goal(d)).all()
+        scene = pd.read_csv(d / "scene.csv")  # the wall the path figure draws: centre and half sizes (m)
+        import yaml
+
+        wall = yaml.safe_load((d / "config.yaml").read_text())["scene"]["wall"]
+        assert scene["name"].tolist() == ["wall"]
+        assert scene[["center_x_m", "center_y_m", "center_z_m"]].to_numpy()[0].tolist() == wall["center"]
+        np.testing.assert_allclose(scene[["half_x_m", "half_y_m", "half_z_m"]].to_numpy()[0], np.array(wall["size"]) / 2)
         limits = pd.read_csv(d / "limits.csv")
         assert limits["effort_nm"].tolist() == [40, 80, 40, 20, 20, 20]  # the URDF's, N m
         if method == "cca":  # starts from all-zero priorities, feasible: incumbent always feasible

@@ -4,9 +4,9 @@ from wbopt.objectives.constraints import (Constraint, ConstraintSet, JointPositi
                                           GoalReached, ObstacleDistance, TorqueLimits)
 from wbopt.objectives.fitness import MultiReachingFitness, ReachingFitness
 from wbopt.objectives.link_collision import LinkCollisionCheck, LinkCollisionResult
-from wbopt.objectives.problem import BestRecord, BlackBox, Evaluation, RolloutProblem
+from wbopt.objectives.problem import BestRecord, BlackBox, Evaluation, RolloutProblem, scene_table
 from wbopt.objectives.standup_problem import StandUpProblem
 
 __all__ = ["BestRecord", "BlackBox", "Constraint", "ConstraintSet", "Evaluation", "JointPositionLimits",
-           "GoalReached", "JointVelocityLimits", "LinkCollisionCheck", "LinkCollisionResult", "MultiReachingFitness", "ObstacleDistance", "ReachingFitness", "RolloutProblem", "StandUpProblem",
+           "GoalReached", "JointVelocityLimits", "LinkCollisionCheck", "LinkCollisionResult", "MultiReachingFitness", "ObstacleDistance", "ReachingFitness", "RolloutProblem", "StandUpProblem", "scene_table",
            "TorqueLimits"]

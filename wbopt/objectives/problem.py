@@ -141,7 +141,15 @@ class RolloutProblem:
         cols.update({f"tau_{j}": tr.tau[:, i] for i, j in enumerate(robot.joint_names)})
         cols.update({f"hand_{axis}_m": tr.points[:, 0, i] for i, axis in enumerate("xyz")})  # the fitness frame
         cols["goal_distance_m"] = np.linalg.norm(tr.points[:, 0] - self.fitness.goal, axis=1)
+        cols.update({f"goal_{axis}_m": np.full(len(tr.t), self.fitness.goal[i]) for i, axis in enumerate("xyz")})
         return pd.DataFrame(cols)
+
+
+def scene_table(boxes) -> pd.DataFrame:
+    """Per scene box: name, centre and half sizes (m), for figures that read tables only."""
+    rows = [{"name": b.name, **{f"center_{a}_m": float(b.center[i]) for i, a in enumerate("xyz")},
+             **{f"half_{a}_m": float(b.half[i]) for i, a in enumerate("xyz")}} for b in boxes]
+    return pd.DataFrame(rows, columns=["name", *[f"{k}_{a}_m" for k in ("center", "half") for a in "xyz"]])
 
 
 def limits_table(robot) -> pd.DataFrame:

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import matplotlib
+import numpy as np
 
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
@@ -16,10 +17,13 @@ def _save(fig, path) -> None:
 
 
 def convergence_figure(df, baseline: float | None = None, baseline_feasible: bool = True,
-                       analytic: bool = False):
+                       analytic: bool = False, f_star: float | None = None):
     """Best feasible φ against evaluations, every evaluation as a dot (infeasible ones as red
     crosses), the hand-tuned profile's φ where it is feasible; a note when nothing was feasible.
-    Robot fitness lies in [−1, 0]: the axis is clipped there."""
+    Robot fitness lies in [−1, 0]: the axis is clipped there. An analytic problem with a known
+    optimum f* is drawn as f − f* on a log axis instead."""
+    if analytic and f_star is not None:
+        return _gap_figure(df, f_star)
     fig, ax = plt.subplots(figsize=(6, 4))
     unit = "evaluations" if analytic else "evaluations (rollouts)"
     feas, infeas = df[df["feasible"]], df[~df["feasible"]]
@@ -48,42 +52,128 @@ def convergence_figure(df, baseline: float | None = None, baseline_feasible: boo
     return fig
 
 
-def convergence_plot(df, path, baseline: float | None = None, baseline_feasible: bool = True,
-                     analytic: bool = False) -> None:
-    _save(convergence_figure(df, baseline, baseline_feasible, analytic), path)
+GAP_FLOOR = 1e-12  # f − f* drawn no lower: reaching f* (or an infeasible f below it) shows at the floor
 
 
-def rollout_figure(traj, limits=None, title: str = ""):
-    """Priorities, distance of the hand to its goal and joint torques over time (thesis Fig. 4.4);
-    with the limits table, torques as τ/τ_max against ±1. One colour and one full name per joint."""
-    fig, axes = plt.subplots(3, 1, figsize=(7, 8), sharex=True)
-    t = traj["t"]
-    for c in [c for c in traj.columns if c.startswith("alpha_")]:
-        axes[0].plot(t, traj[c], label=c[len("alpha_"):])
-    axes[0].set(ylabel="priority α", ylim=(-0.05, 1.05), title=title)
-    axes[0].legend(loc="upper right", fontsize=8)
-    axes[1].plot(t, traj["goal_distance_m"])
-    axes[1].set(ylabel="hand to goal (m)")
-    joints = [c[len("tau_"):] for c in traj.columns if c.startswith("tau_")]
-    effort = dict(zip(limits["joint"], limits["effort_nm"])) if limits is not None else {}
-    colours = plt.get_cmap("tab20")
-    for k, joint in enumerate(joints):
-        tau = traj[f"tau_{joint}"] / effort[joint] if joint in effort else traj[f"tau_{joint}"]
-        axes[2].plot(t, tau, label=joint, lw=1, color=colours(k % 20))
-    if effort:
-        for bound in (-1, 1):
-            axes[2].axhline(bound, color="k", ls="--", lw=0.8)
-        axes[2].set(ylabel="torque / limit τ/τ_max", ylim=(-1.1, 1.1))
+def _gap_figure(df, f_star: float):
+    """log10(f − f*) against evaluations: every evaluation, the best feasible curve."""
+    fig, ax = plt.subplots(figsize=(6, 4))
+    gap = lambda fitness: np.maximum(-fitness.to_numpy(float) - f_star, GAP_FLOOR)  # noqa: E731 - fitness = −f
+    feas, infeas = df[df["feasible"]], df[~df["feasible"]]
+    ax.scatter(feas["eval"], gap(feas["fitness"]), s=6, alpha=0.3, label=f"feasible evaluations ({len(feas)})")
+    if len(infeas):
+        ax.scatter(infeas["eval"], gap(infeas["fitness"]), s=8, marker="x", color="tab:red", alpha=0.35, lw=0.8,
+                   label=f"infeasible evaluations ({len(infeas)})")
+    if df["best_fitness"].notna().any():
+        ax.plot(df["eval"], gap(df["best_fitness"]), color="tab:blue", label=f"{df['method'].iloc[0]} (best feasible)")
     else:
-        axes[2].set(ylabel="torque (N m)")
-    axes[2].set(xlabel="time (s)")
-    axes[2].legend(loc="upper right", fontsize=6, ncol=3 if len(joints) > 8 else 2, title="joint", title_fontsize=7)
+        ax.text(0.5, 0.5, f"no feasible evaluation in {len(df)}:\nno best feasible f to draw", transform=ax.transAxes,
+                ha="center", va="center", color="tab:red")
+    ax.set(yscale="log", xlabel="evaluations", ylabel=f"f − f*  (f* = {f_star:.6g}; floor {GAP_FLOOR:g})",
+           title=f"{df['experiment'].iloc[0]}, seed {df['seed'].iloc[0]}")
+    ax.legend(loc="upper right", fontsize=8)
     fig.tight_layout()
     return fig
 
 
-def rollout_plot(traj, path, title: str = "", limits=None) -> None:
-    _save(rollout_figure(traj, limits, title), path)
+def convergence_plot(df, path, baseline: float | None = None, baseline_feasible: bool = True,
+                     analytic: bool = False, f_star: float | None = None) -> None:
+    _save(convergence_figure(df, baseline, baseline_feasible, analytic, f_star), path)
+
+
+def rollout_figure(traj, limits=None, title: str = "", scene=None):
+    """The best rollout as in thesis Fig. 4.3–4.4. Left: priorities α_i(t), hand-to-goal distance,
+    torques as τ/τ_max against ±1 and joint angles within their limits (0 = lower, 1 = upper), one
+    colour and one full name per joint. Right: the hand's path from above (x, y) and from the side
+    (x, z) with the scene's boxes, the start and the goal."""
+    fig = plt.figure(figsize=(12, 9))
+    grid = fig.add_gridspec(4, 2, width_ratios=(1.6, 1))
+    left = [fig.add_subplot(grid[0, 0])]
+    left += [fig.add_subplot(grid[i, 0], sharex=left[0]) for i in (1, 2, 3)]
+    right = [fig.add_subplot(grid[0:2, 1]), fig.add_subplot(grid[2:4, 1])]
+    t = traj["t"]
+    for c in [c for c in traj.columns if c.startswith("alpha_")]:
+        left[0].plot(t, traj[c], label=c[len("alpha_"):])
+    left[0].set(ylabel="priority α", ylim=(-0.05, 1.05), title=title)
+    left[0].legend(loc="upper right", fontsize=8)
+    left[1].plot(t, traj["goal_distance_m"])
+    left[1].set(ylabel="hand to goal (m)")
+    _torque_axis(left[2], traj, limits)
+    _joint_axis(left[3], traj, limits)
+    for ax, (i, j) in zip(right, ((0, 1), (0, 2))):
+        _path_axis(ax, traj, scene, i, j)
+    fig.tight_layout()
+    return fig
+
+
+def _joint_colour(k: int):
+    return plt.get_cmap("tab20")(k % 20)
+
+
+def _torque_axis(ax, traj, limits) -> None:
+    joints = [c[len("tau_"):] for c in traj.columns if c.startswith("tau_")]
+    effort = dict(zip(limits["joint"], limits["effort_nm"])) if limits is not None else {}
+    for k, joint in enumerate(joints):
+        tau = traj[f"tau_{joint}"] / effort[joint] if joint in effort else traj[f"tau_{joint}"]
+        ax.plot(traj["t"], tau, label=joint, lw=1, color=_joint_colour(k))
+    if effort:
+        for bound in (-1, 1):
+            ax.axhline(bound, color="k", ls="--", lw=0.8)
+        ax.set(ylabel="torque / limit τ/τ_max", ylim=(-1.1, 1.1))
+    else:
+        ax.set(ylabel="torque (N m)")
+    ax.legend(loc="upper right", fontsize=6, ncol=3 if len(joints) > 8 else 2, title="joint", title_fontsize=7)
+
+
+def _joint_axis(ax, traj, limits) -> None:
+    """(q − lower) / (upper − lower) per joint with finite limits; the limits are the dashed 0 and 1."""
+    ax.set(xlabel="time (s)")
+    if limits is None or "lower_deg" not in limits:
+        ax.text(0.5, 0.5, "no joint limits recorded", transform=ax.transAxes, ha="center")
+        return
+    bounds = {r["joint"]: (r["lower_deg"], r["upper_deg"]) for _, r in limits.iterrows()}
+    joints = [c[len("tau_"):] for c in traj.columns if c.startswith("tau_")]
+    unbounded = []
+    for k, joint in enumerate(joints):
+        lo, hi = bounds.get(joint, (np.nan, np.nan))
+        if f"q_{joint}_deg" not in traj or not (np.isfinite(lo) and np.isfinite(hi) and hi > lo):
+            unbounded.append(joint)
+            continue
+        ax.plot(traj["t"], (traj[f"q_{joint}_deg"] - lo) / (hi - lo), lw=1, color=_joint_colour(k))
+    for bound in (0, 1):
+        ax.axhline(bound, color="k", ls="--", lw=0.8)
+    ax.set(ylabel="joint angle in its range\n(q − lower) / (upper − lower)", ylim=(-0.1, 1.1))
+    if unbounded:
+        ax.text(0.01, 0.02, f"not drawn, no finite range: {', '.join(unbounded)}", transform=ax.transAxes,
+                fontsize=6, va="bottom")
+
+
+def _path_axis(ax, traj, scene, i: int, j: int) -> None:
+    """The hand's path projected on axes (i, j) with the boxes' footprints, the start and the goal."""
+    axis = "xyz"
+    hand = [f"hand_{a}_m" for a in axis]
+    if not all(c in traj for c in hand):
+        ax.set_axis_off()
+        return
+    if scene is not None:
+        for k, (_, box) in enumerate(scene.iterrows()):
+            lo = [box[f"center_{axis[a]}_m"] - box[f"half_{axis[a]}_m"] for a in (i, j)]
+            size = [2 * box[f"half_{axis[a]}_m"] for a in (i, j)]
+            ax.add_patch(plt.Rectangle(lo, *size, color="tab:brown", alpha=0.3,
+                                       label="obstacle" if k == 0 else None))
+    ax.plot(traj[hand[i]], traj[hand[j]], color="tab:blue", label="hand")
+    ax.plot(traj[hand[i]].iloc[0], traj[hand[j]].iloc[0], "o", color="tab:blue", label="start")
+    if f"goal_{axis[i]}_m" in traj:
+        ax.plot(traj[f"goal_{axis[i]}_m"].iloc[0], traj[f"goal_{axis[j]}_m"].iloc[0], "*", ms=12,
+                color="tab:green", label="goal")
+    ax.set(xlabel=f"{axis[i]} (m)", ylabel=f"{axis[j]} (m)", aspect="equal",
+           title="hand path, " + ("from above" if j == 1 else "from the side"))
+    ax.autoscale_view()
+    ax.legend(loc="best", fontsize=7)
+
+
+def rollout_plot(traj, path, title: str = "", limits=None, scene=None) -> None:
+    _save(rollout_figure(traj, limits, title, scene), path)
 
 
 def com_path_panel(ax, traj, title: str = "CoM, sagittal plane") -> None:
@@ -108,12 +198,8 @@ def zmp_panel(ax, traj, best: dict, title: str = "ZMP") -> None:
 
 def torque_panel(ax, traj, limits, title: str = "joint torques (limits dashed)") -> None:
     """Every joint's τ / τ_max over time (limits.csv's effort), the limits ±1 dashed."""
-    effort = dict(zip(limits["joint"], limits["effort_nm"]))
-    for c in [c for c in traj.columns if c.startswith("tau_")]:
-        ax.plot(traj["t"], traj[c] / effort[c[len("tau_"):]], lw=0.8)
-    ax.axhline(1, color="k", ls="--")
-    ax.axhline(-1, color="k", ls="--")
-    ax.set(xlabel="time (s)", ylabel="τ / τ_max", title=title)
+    _torque_axis(ax, traj, limits)
+    ax.set(xlabel="time (s)", title=title)
 
 
 def standup_plot(traj, limits, best: dict, path, title: str = "") -> None:

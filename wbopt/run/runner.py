@@ -17,6 +17,7 @@ from threadpoolctl import threadpool_limits
 from tqdm import tqdm
 
 from wbopt.errors import ConfigError
+from wbopt.objectives import scene_table
 from wbopt.run.build import baseline_params, prepare
 from wbopt.run.checkpoint import CHECKPOINT_FILE, load_replay
 from wbopt.run.pool import EvaluationPool, timed_evaluate
@@ -161,7 +162,7 @@ def _run_locked(cfg: DictConfig, out_dir: Path, controller: str | None) -> str:
             opt.close()  # threads of the method (slsqp) end with the run, however it ends
             if pool is not None:
                 pool.close()
-        record = _write_results(cfg, out_dir, problem, opt, rows)
+        record = _write_results(cfg, out_dir, problem, opt, rows, exp.scene)
         if cfg.get("video", True):
             _write_video(cfg, exp, out_dir, opt.result.x, record.trajectory)
     except Exception as exc:  # noqa: BLE001 - a failed run is recorded, never lost
@@ -285,7 +286,7 @@ def _write_best(out_dir: Path, problem, res, suffix: str, run_id: str):
     return best, record
 
 
-def _write_results(cfg, out_dir: Path, problem, opt, rows: list):
+def _write_results(cfg, out_dir: Path, problem, opt, rows: list, scene: dict):
     """Tables, best.json (re-simulated) and the figures; returns the best's record."""
     df = _ordered(pd.DataFrame(rows))
     write_table(df, out_dir / "evaluations")
@@ -305,13 +306,15 @@ def _write_results(cfg, out_dir: Path, problem, opt, rows: list):
     from wbopt.run.plots import convergence_plot, rollout_plot, standup_plot  # matplotlib only when writing results
 
     convergence_plot(df, out_dir / "convergence.png", baseline=baseline, baseline_feasible=baseline_feasible,
-                     analytic=cfg.get("problem") is not None)
+                     analytic=cfg.get("problem") is not None, f_star=best.get("f_star"))
     if "best_trajectory" in record.tables:
+        boxes = scene_table(scene.values())
+        write_table(boxes, out_dir / "scene", formats=("csv",))
         verdict = "" if best["feasible"] else (f"\nINFEASIBLE (largest violation {best['max_violation']:.3g}): "
                                                "the least violating evaluation")
         rollout_plot(record.tables["best_trajectory"][0], out_dir / "best_rollout.png",
                      title=f"{cfg.experiment_name}, {cfg.optimizer.name}, seed {cfg.seed}: best φ = "
-                           f"{best['fitness']:.4f}{verdict}", limits=record.tables["limits"][0])
+                           f"{best['fitness']:.4f}{verdict}", limits=record.tables["limits"][0], scene=boxes)
     if "standup_trajectory" in record.tables:
         standup_plot(record.tables["standup_trajectory"][0], record.tables["limits"][0], best,
                      out_dir / "standup.png", title=f"{cfg.experiment_name}, {cfg.optimizer.name}, seed {cfg.seed}")
