@@ -142,3 +142,19 @@ def test_the_one_hand_goal_is_reachable_with_every_check_point_clear():
             for point in group.points:
                 p = robot.data.oMf[robot.frame_id(point.frame)].act(np.asarray(point.offset))
                 assert wall.signed_distance(p) > group.d_min + 0.025, point
+
+
+def test_the_two_hand_goals_put_the_forearms_inside_their_clearance():
+    """The straight forearm between each elbow goal and its hand goal (the pose the four reach
+    tasks pull to) passes closer to the wall than the forearm check points' d_min: left 1.59 cm,
+    right 2.95 cm against 3.5 cm — why no two-hand profile ends feasible at both goals (README)."""
+    exp, _ = built("experiment=icub_two_hands")
+    wall, tasks = exp.scene["wall"], {t.name: t for t in exp.problem.controller.tasks}
+    (forearm,) = [g for g in exp.problem.constraints.groups if getattr(g, "names", [""])[0].startswith("wall_r_elbow")]
+    s = np.linspace(0.0, 1.0, 1001)[:, None]
+    gaps = {}
+    for side in ("l", "r"):
+        elbow, hand = tasks[f"{side}_elbow"].goal, tasks[f"{side}_hand"].goal
+        gaps[side] = float(wall.signed_distance(elbow + s * (hand - elbow)).min())
+    assert gaps["l"] == pytest.approx(0.0159, abs=5e-4) and gaps["r"] == pytest.approx(0.0295, abs=5e-4)
+    assert max(gaps.values()) < forearm.d_min == 0.035
