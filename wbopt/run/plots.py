@@ -26,17 +26,8 @@ def convergence_figure(df, baseline: float | None = None, baseline_feasible: boo
         return _gap_figure(df, f_star)
     fig, ax = plt.subplots(figsize=(6, 4))
     unit = "evaluations" if analytic else "evaluations (rollouts)"
-    feas, infeas = df[df["feasible"]], df[~df["feasible"]]
-    shown = lambda v: v if analytic else v.clip(-1.0, 0.0)  # noqa: E731 - a failed rollout's −∞ drawn at −1
-    ax.scatter(feas["eval"], shown(feas["fitness"]), s=6, alpha=0.3, label=f"feasible evaluations ({len(feas)})")
-    if len(infeas):
-        ax.scatter(infeas["eval"], shown(infeas["fitness"].replace(-float("inf"), -1.0)), s=8, marker="x",
-                   color="tab:red", alpha=0.35, lw=0.8, label=f"infeasible evaluations ({len(infeas)})")
-    if df["best_fitness"].notna().any():
-        ax.plot(df["eval"], df["best_fitness"], color="tab:blue", label=f"{df['method'].iloc[0]} (best feasible)")
-    else:
-        ax.text(0.5, 0.5, f"no feasible evaluation in {len(df)}:\nno best feasible φ to draw", transform=ax.transAxes,
-                ha="center", va="center", color="tab:red")
+    shown = (lambda v: v) if analytic else (lambda v: v.clip(-1.0, 0.0))  # a failed rollout's −∞ drawn at −1
+    _draw_evaluations(ax, df, shown, "φ")
     if baseline is not None:
         if baseline_feasible:
             ax.axhline(baseline, color="k", ls="--", label="hand-tuned")
@@ -52,23 +43,28 @@ def convergence_figure(df, baseline: float | None = None, baseline_feasible: boo
     return fig
 
 
+def _draw_evaluations(ax, df, shown, quantity: str) -> None:
+    """Every evaluation as a dot (infeasible ones as red crosses) and the best feasible curve, each
+    drawn as shown(fitness); a note instead of the curve when nothing was feasible."""
+    feas, infeas = df[df["feasible"]], df[~df["feasible"]]
+    ax.scatter(feas["eval"], shown(feas["fitness"]), s=6, alpha=0.3, label=f"feasible evaluations ({len(feas)})")
+    if len(infeas):
+        ax.scatter(infeas["eval"], shown(infeas["fitness"]), s=8, marker="x", color="tab:red", alpha=0.35, lw=0.8,
+                   label=f"infeasible evaluations ({len(infeas)})")
+    if df["best_fitness"].notna().any():
+        ax.plot(df["eval"], shown(df["best_fitness"]), color="tab:blue", label=f"{df['method'].iloc[0]} (best feasible)")
+    else:
+        ax.text(0.5, 0.5, f"no feasible evaluation in {len(df)}:\nno best feasible {quantity} to draw",
+                transform=ax.transAxes, ha="center", va="center", color="tab:red")
+
+
 GAP_FLOOR = 1e-12  # f − f* drawn no lower: reaching f* (or an infeasible f below it) shows at the floor
 
 
 def _gap_figure(df, f_star: float):
     """log10(f − f*) against evaluations: every evaluation, the best feasible curve."""
     fig, ax = plt.subplots(figsize=(6, 4))
-    gap = lambda fitness: np.maximum(-fitness.to_numpy(float) - f_star, GAP_FLOOR)  # noqa: E731 - fitness = −f
-    feas, infeas = df[df["feasible"]], df[~df["feasible"]]
-    ax.scatter(feas["eval"], gap(feas["fitness"]), s=6, alpha=0.3, label=f"feasible evaluations ({len(feas)})")
-    if len(infeas):
-        ax.scatter(infeas["eval"], gap(infeas["fitness"]), s=8, marker="x", color="tab:red", alpha=0.35, lw=0.8,
-                   label=f"infeasible evaluations ({len(infeas)})")
-    if df["best_fitness"].notna().any():
-        ax.plot(df["eval"], gap(df["best_fitness"]), color="tab:blue", label=f"{df['method'].iloc[0]} (best feasible)")
-    else:
-        ax.text(0.5, 0.5, f"no feasible evaluation in {len(df)}:\nno best feasible f to draw", transform=ax.transAxes,
-                ha="center", va="center", color="tab:red")
+    _draw_evaluations(ax, df, lambda fitness: np.maximum(-fitness.to_numpy(float) - f_star, GAP_FLOOR), "f")  # fitness = −f
     ax.set(yscale="log", xlabel="evaluations", ylabel=f"f − f*  (f* = {f_star:.6g}; floor {GAP_FLOOR:g})",
            title=f"{df['experiment'].iloc[0]}, seed {df['seed'].iloc[0]}")
     ax.legend(loc="upper right", fontsize=8)

@@ -190,20 +190,14 @@ def write_png(path: Path, image: np.ndarray) -> None:
     atomic_write(path, lambda tmp: imageio.imwrite(tmp, image, format="PNG"))
 
 
-@dataclass
-class SceneBox:
-    """A box to draw: centre and half sizes (m)."""
-
-    center: np.ndarray
-    half: np.ndarray
-
-
 def _drawables(exp) -> dict:
     """What render_motion draws for an arm experiment or the stand-up."""
     problem = exp.problem
     if hasattr(problem, "plant"):  # the floating-base stand-up: its seat, the floor at z = 0, the CoM target
-        seat = problem.plant.model.geom("seat")
-        return {"boxes": [SceneBox(np.array(seat.pos), np.array(seat.size))], "goals": [problem.com_target],
+        from wbopt.sim import Box
+
+        seat = problem.plant.model.geom("seat")  # MuJoCo box sizes are half sizes
+        return {"boxes": [Box("seat", list(seat.pos), list(2 * np.asarray(seat.size)))], "goals": [problem.com_target],
                 "extra_frames": [], "floor": 0.0}
     from wbopt.tasks import FramePositionTask
 
