@@ -70,13 +70,15 @@ class LinkCollisionCheck:
     """Link geometry of `robot` against `obstacles` (wbopt.sim.Box, a list or the scene dict).
 
     `urdf` (with `distribution`, as in load_urdf_robot) is where the collision geometry is
-    read; None: capsules only. `stride`: check every stride-th step (and the last).
+    read; None: capsules only. `stride`: check every stride-th step (and the last). `graded`:
+    where a mesh meets a box, give its convex hull's (deeper, EPA) penetration instead of the
+    touching triangle's, so that deeper cuts score worse (LinkClearance's choice).
     """
 
     def __init__(self, robot, obstacles, urdf: str | None = None, distribution: str = "example-robot-data",
-                 capsule_radius: float = DEFAULT_CAPSULE_RADIUS, stride: int = 1):
+                 capsule_radius: float = DEFAULT_CAPSULE_RADIUS, stride: int = 1, graded: bool = False):
         self.validate(capsule_radius, stride)
-        self.model, self.stride = robot.model, int(stride)
+        self.model, self.stride, self.graded = robot.model, int(stride), bool(graded)
         self.data = self.model.createData()
         self.boxes = _coal_boxes(obstacles)
         path = find_installed_urdf(distribution, urdf) if urdf is not None else None
@@ -111,7 +113,7 @@ class LinkCollisionCheck:
         for g, geom in enumerate(self.geom.geometryObjects):
             link = self._link_index[g]
             for k, (_, box, box_pose) in enumerate(self.boxes):
-                d, s = self._min_distance(geom.geometry, self._bounds[g], poses[g], box, box_pose)
+                d, s = self._min_distance(geom.geometry, self._bounds[g], poses[g], box, box_pose, self.graded)
                 if d < dist[link, k]:
                     dist[link, k], time[link, k] = d, traj.t[steps[s]]
         return LinkCollisionResult(self.links, self.obstacle_names, self.geometry, dist, time, len(steps))
@@ -135,8 +137,9 @@ class LinkCollisionCheck:
         return poses
 
     @staticmethod
-    def _min_distance(shape, bound, poses, box, box_pose) -> tuple[float, int]:
-        """Exact min over steps of dist(shape, box) and its step, pruned by the bound's distances."""
+    def _min_distance(shape, bound, poses, box, box_pose, graded: bool = False) -> tuple[float, int]:
+        """Exact min over steps of dist(shape, box) and its step, pruned by the bound's distances;
+        `graded` and the mesh meeting the box: the hull's deepest penetration and its step."""
         req, res = coal.DistanceRequest(), coal.DistanceResult()
 
         def distance(geometry, s):
@@ -154,6 +157,8 @@ class LinkCollisionCheck:
             d = distance(shape, s)
             if d < best:
                 best, best_step = d, int(s)
+        if graded and best <= 0.0:
+            return float(min(best, lower.min())), int(lower.argmin()) if lower.min() < best else best_step
         return float(best), best_step
 
 

@@ -44,7 +44,9 @@ def load_reduced_urdf_robot(
     model = pin.buildReducedModel(full, locked, q_ref) if locked else full
     if world_frame is not None:
         _move_world_to(name, model, world_frame)
-    return robot_with_limits(name, model, position_limits_deg, effort_limits, velocity_limits_deg)
+    robot = robot_with_limits(name, model, position_limits_deg, effort_limits, velocity_limits_deg)
+    robot.urdf_source = (distribution, urdf)  # for constraints that read its collision meshes
+    return robot
 
 
 def _kept_joints(name: str, joints: list[str], keep_joints) -> set[str]:

@@ -26,6 +26,7 @@ class RobotModel:
         self.zeros_nv = np.zeros(model.nv)  # shared zero vector (e.g. q̈ = 0); never written to
         self.points = PointKinematics(model)  # compiled p, J, J̇q̇ of the points tasks register
         self.urdf_xml: str | None = None  # the URDF text the model was built from (load_urdf_robot)
+        self.urdf_source: tuple[str, str] | None = None  # (distribution, urdf) it was loaded from
 
     @property
     def nv(self) -> int:
@@ -75,6 +76,7 @@ def load_urdf_robot(
     robot = robot_with_limits(name, _model_from_xml(xml, urdf), position_limits_deg, effort_limits,
                               velocity_limits_deg)
     robot.urdf_xml = xml  # for controllers that build their own model of it (controller=placo)
+    robot.urdf_source = (distribution, urdf)  # for constraints that read its collision meshes
     return robot
 
 
