@@ -24,7 +24,8 @@ def built(*overrides):
 
 
 @pytest.mark.parametrize("experiment, params, constraints, missed",
-                         [("icub_one_hand", 15, 76, ["r_hand_goal_missed"]), ("icub_two_hands", 25, 81, [])])
+                         [("icub_one_hand", 15, 76, ["r_hand_goal_missed"]),
+                          ("icub_two_hands", 25, 98, ["r_hand_goal_missed", "l_hand_goal_missed"])])
 def test_sizes_and_the_posture_alone_holds_the_start(experiment, params, constraints, missed):
     """Holding the start violates nothing but, where the preset has it, the goal constraint."""
     exp, _ = built(f"experiment={experiment}", "sim.duration=1.0")
@@ -84,19 +85,20 @@ def test_cca_reaches_feasibility_from_a_random_start():
 
 
 def test_safety_study_end_to_end(tmp_path):
-    """The thesis' safety study (one hand without the goal constraint, which holding the start violates)."""
+    """The thesis' safety study (without the goal constraints, which holding the start violates)."""
     out = tmp_path / "icub"
     common = ["optimizer=cca,cmaes_vc", "seed=1,2", "optimizer.x0=lower", "optimizer.restarts=1",
               # all priorities 0: a feasible start (gravity compensation)
               f"budget={BUDGET}", f"sim.duration={DURATION}"]
-    for experiment in (["experiment=icub_one_hand", "~constraints.goal_reached"], ["experiment=icub_two_hands"]):
+    for experiment in (["experiment=icub_one_hand", "~constraints.goal_reached"],
+                       ["experiment=icub_two_hands", "~constraints.r_hand_reached", "~constraints.l_hand_reached"]):
         args = ["-m", *experiment, *common, f"hydra.sweep.dir={out / experiment[0][11:]}"]
         res = subprocess.run([sys.executable, "-m", "wbopt.run.app", *args], capture_output=True, text=True, timeout=900)
         assert res.returncode == 0, res.stderr[-3000:]
     res = subprocess.run([sys.executable, "-m", "wbopt.run.verify", str(out)], capture_output=True, text=True,
                          timeout=600)
     assert res.returncode == 0, res.stderr
-    assert "| icub_two_hands | uf | cca | 2 | 82 | 0 |" in res.stdout
+    assert "| icub_two_hands | uf | cca | 2 | 97 | 0 |" in res.stdout
     res = subprocess.run([sys.executable, str(ROOT / "analysis" / "icub_safety.py"), str(out)],
                          capture_output=True, text=True, timeout=300)
     assert res.returncode == 0, res.stderr
@@ -144,13 +146,16 @@ def test_the_one_hand_goal_is_reachable_with_every_check_point_clear():
                 assert wall.signed_distance(p) > group.d_min + 0.025, point
 
 
-def test_the_two_hand_goals_put_the_forearms_inside_their_clearance():
+def test_the_two_hand_goals_put_the_forearms_inside_the_check_points_clearance():
     """The straight forearm between each elbow goal and its hand goal (the pose the four reach
-    tasks pull to) passes closer to the wall than the forearm check points' d_min: left 1.59 cm,
-    right 2.95 cm against 3.5 cm — why no two-hand profile ends feasible at both goals (README)."""
+    tasks pull to) passes closer to the wall than the one-hand preset's forearm check points
+    keep: left 1.59 cm, right 2.95 cm against 3.5 cm — why the two-hand preset constrains the
+    links' meshes instead (README)."""
     exp, _ = built("experiment=icub_two_hands")
     wall, tasks = exp.scene["wall"], {t.name: t for t in exp.problem.controller.tasks}
-    (forearm,) = [g for g in exp.problem.constraints.groups if getattr(g, "names", [""])[0].startswith("wall_r_elbow")]
+    one_hand, _ = built("experiment=icub_one_hand")
+    (forearm,) = [g for g in one_hand.problem.constraints.groups
+                  if getattr(g, "names", [""])[0].startswith("wall_r_elbow")]
     s = np.linspace(0.0, 1.0, 1001)[:, None]
     gaps = {}
     for side in ("l", "r"):
