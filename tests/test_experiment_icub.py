@@ -163,3 +163,21 @@ def test_the_two_hand_goals_put_the_forearms_inside_the_check_points_clearance()
         gaps[side] = float(wall.signed_distance(elbow + s * (hand - elbow)).min())
     assert gaps["l"] == pytest.approx(0.0159, abs=5e-4) and gaps["r"] == pytest.approx(0.0295, abs=5e-4)
     assert max(gaps.values()) < forearm.d_min == 0.035
+
+
+def test_the_trajectory_table_records_both_hands():
+    """Two hands: hand_*/goal_* are the right hand's (the first target), hand2_*/goal2_* the left's."""
+    import pinocchio as pin
+
+    exp, _ = built("experiment=icub_two_hands", "sim.duration=0.1")
+    p = exp.problem
+    traj = p.simulate(np.r_[np.zeros(20), np.full(5, 12.0)])  # the posture alone holds q*
+    table = p.trajectory_table(traj)
+    robot = exp.robot
+    pin.framesForwardKinematics(robot.model, robot.data, p.rollout.q0)
+    for tag, frame, goal in (("", "r_hand", [0.35, -0.15, 0.68]), ("2", "l_hand", [0.3, 0.0248, 0.68])):
+        hand = robot.data.oMf[robot.frame_id(frame)].translation
+        np.testing.assert_allclose(table[[f"hand{tag}_{a}_m" for a in "xyz"]].to_numpy(), np.tile(hand, (len(table), 1)),
+                                   atol=1e-9)
+        np.testing.assert_allclose(table[f"goal{tag}_distance_m"], np.linalg.norm(hand - goal), atol=1e-9)
+        assert table[[f"goal{tag}_{a}_m" for a in "xyz"]].iloc[0].tolist() == goal

@@ -92,6 +92,22 @@ def test_joint_angles_in_their_range_and_the_hand_path_against_the_obstacle():
     assert above.get_xlabel() == "x (m)" and above.get_ylabel() == "y (m)" and side.get_ylabel() == "z (m)"
 
 
+def test_every_hand_of_a_two_hand_run_is_drawn():
+    t = np.linspace(0, 1, 11)
+    traj = pd.DataFrame({"t": t, "alpha_hand": t, "tau_a": t,
+                         "goal_distance_m": 1 - t, "goal2_distance_m": 0.5 - 0.4 * t,
+                         "hand_x_m": t, "hand_y_m": -t, "hand_z_m": 0 * t, "hand2_x_m": t, "hand2_y_m": t,
+                         "hand2_z_m": 0 * t, **{f"goal_{a}_m": v for a, v in zip("xyz", (1.0, -1.0, 0.0))},
+                         **{f"goal2_{a}_m": v for a, v in zip("xyz", (1.0, 1.0, 0.0))}})
+    fig = rollout_figure(traj)
+    distance, above = fig.axes[1], fig.axes[4]
+    assert legend(distance) == ["hand 1", "hand 2"]
+    assert np.allclose(distance.get_lines()[1].get_ydata(), 0.5 - 0.4 * t)
+    assert legend(above) == ["hand 1", "hand 1 start", "goal", "hand 2", "hand 2 start"]
+    hand2 = [line for line in above.get_lines() if line.get_label() == "hand 2"][0]
+    assert np.allclose(hand2.get_ydata(), t)
+
+
 def test_an_analytic_problem_is_drawn_as_log_gap_to_its_optimum():
     df = evaluations(np.array([True, False, True, True]), np.array([-30.0, -20.0, -25.0, -24.0]))
     df["best_fitness"] = [-30.0, -30.0, -25.0, -24.0]  # the runner carries the best over infeasible rows

@@ -139,9 +139,12 @@ class RolloutProblem:
         cols.update({f"alpha_{n}": tr.alpha[:, i] for i, n in enumerate(self.controller.priority_names)})
         cols.update({f"q_{j}_deg": np.degrees(tr.q[:, i]) for i, j in enumerate(robot.joint_names)})
         cols.update({f"tau_{j}": tr.tau[:, i] for i, j in enumerate(robot.joint_names)})
-        cols.update({f"hand_{axis}_m": tr.points[:, 0, i] for i, axis in enumerate("xyz")})  # the fitness frame
-        cols["goal_distance_m"] = np.linalg.norm(tr.points[:, 0] - self.fitness.goal, axis=1)
-        cols.update({f"goal_{axis}_m": np.full(len(tr.t), self.fitness.goal[i]) for i, axis in enumerate("xyz")})
+        # The fitness frames (hands): the first as hand_*/goal_*, any further k-th as hand{k}_*/goal{k}_*.
+        for k, goal in enumerate(getattr(self.fitness, "goals", [self.fitness.goal])):
+            tag = "" if k == 0 else str(k + 1)
+            cols.update({f"hand{tag}_{axis}_m": tr.points[:, k, i] for i, axis in enumerate("xyz")})
+            cols[f"goal{tag}_distance_m"] = np.linalg.norm(tr.points[:, k] - goal, axis=1)
+            cols.update({f"goal{tag}_{axis}_m": np.full(len(tr.t), goal[i]) for i, axis in enumerate("xyz")})
         return pd.DataFrame(cols)
 
 

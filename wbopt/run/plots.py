@@ -92,14 +92,30 @@ def rollout_figure(traj, limits=None, title: str = "", scene=None):
         left[0].plot(t, traj[c], label=c[len("alpha_"):])
     left[0].set(ylabel="priority α", ylim=(-0.05, 1.05), title=title)
     left[0].legend(loc="upper right", fontsize=8)
-    left[1].plot(t, traj["goal_distance_m"])
+    hands = _hand_tags(traj)
+    for k, tag in enumerate(hands):
+        left[1].plot(t, traj[f"goal{tag}_distance_m"], color=_HAND_COLOURS[k % len(_HAND_COLOURS)],
+                     label=f"hand {k + 1}")
     left[1].set(ylabel="hand to goal (m)")
+    if len(hands) > 1:
+        left[1].legend(loc="upper right", fontsize=8)
     _torque_axis(left[2], traj, limits)
     _joint_axis(left[3], traj, limits)
     for ax, (i, j) in zip(right, ((0, 1), (0, 2))):
         _path_axis(ax, traj, scene, i, j)
     fig.tight_layout()
     return fig
+
+
+_HAND_COLOURS = ("tab:blue", "tab:purple", "tab:cyan", "tab:olive")
+
+
+def _hand_tags(traj) -> list[str]:
+    """Column tags of the recorded hands: "" (hand_*, goal_*), then "2", "3", ... (hand2_*, ...)."""
+    tags = [""] if "goal_distance_m" in traj else []
+    while f"goal{len(tags) + 1}_distance_m" in traj:
+        tags.append(str(len(tags) + 1))
+    return tags
 
 
 def _joint_colour(k: int):
@@ -147,8 +163,8 @@ def _joint_axis(ax, traj, limits) -> None:
 def _path_axis(ax, traj, scene, i: int, j: int) -> None:
     """The hand's path projected on axes (i, j) with the boxes' footprints, the start and the goal."""
     axis = "xyz"
-    hand = [f"hand_{a}_m" for a in axis]
-    if not all(c in traj for c in hand):
+    tags = [tag for tag in _hand_tags(traj) if all(f"hand{tag}_{a}_m" in traj for a in axis)]
+    if not tags:
         ax.set_axis_off()
         return
     if scene is not None:
@@ -157,11 +173,14 @@ def _path_axis(ax, traj, scene, i: int, j: int) -> None:
             size = [2 * box[f"half_{axis[a]}_m"] for a in (i, j)]
             ax.add_patch(plt.Rectangle(lo, *size, color="tab:brown", alpha=0.3,
                                        label="obstacle" if k == 0 else None))
-    ax.plot(traj[hand[i]], traj[hand[j]], color="tab:blue", label="hand")
-    ax.plot(traj[hand[i]].iloc[0], traj[hand[j]].iloc[0], "o", color="tab:blue", label="start")
-    if f"goal_{axis[i]}_m" in traj:
-        ax.plot(traj[f"goal_{axis[i]}_m"].iloc[0], traj[f"goal_{axis[j]}_m"].iloc[0], "*", ms=12,
-                color="tab:green", label="goal")
+    for k, tag in enumerate(tags):
+        hand, colour = [f"hand{tag}_{a}_m" for a in axis], _HAND_COLOURS[k % len(_HAND_COLOURS)]
+        name = "hand" if len(tags) == 1 else f"hand {k + 1}"
+        ax.plot(traj[hand[i]], traj[hand[j]], color=colour, label=name)
+        ax.plot(traj[hand[i]].iloc[0], traj[hand[j]].iloc[0], "o", color=colour, label="start" if len(tags) == 1 else f"{name} start")
+        if f"goal{tag}_{axis[i]}_m" in traj:
+            ax.plot(traj[f"goal{tag}_{axis[i]}_m"].iloc[0], traj[f"goal{tag}_{axis[j]}_m"].iloc[0], "*", ms=12,
+                    color="tab:green", label="goal" if k == 0 else None)
     ax.set(xlabel=f"{axis[i]} (m)", ylabel=f"{axis[j]} (m)", aspect="equal",
            title="hand path, " + ("from above" if j == 1 else "from the side"))
     ax.autoscale_view()
