@@ -78,7 +78,8 @@ def test_a_mesh_through_a_slab_is_graded_by_its_hull_not_one_triangle(jaco):
 
 def test_bad_input_is_one_config_error(lwr):
     box = Box("b", [1.0, 0.0, 0.5], [0.1, 0.1, 0.1])
-    with pytest.raises(ConfigError, match=r"constraints.link_clearance.clearance=-0.01: must be a finite distance >= 0 \(m\)"):
+    with pytest.raises(ConfigError,
+                       match=r"constraints.link_clearance.clearance=-0.01: must be a finite distance >= 0 \(m\)"):
         LinkClearance(lwr, box, clearance=-0.01)
     with pytest.raises(ConfigError, match=r"constraints.link_clearance.stride=0: must be an integer >= 1"):
         LinkClearance(lwr, box, stride=0)
@@ -86,6 +87,13 @@ def test_bad_input_is_one_config_error(lwr):
         LinkClearance(lwr, box, links=["lwr_link_2"])
     with pytest.raises(ConfigError, match=r"constraints.link_clearance.links=\[\]: at least one link is needed"):
         LinkClearance(lwr, box, links=[])
+
+
+def test_a_robot_not_loaded_from_a_urdf_is_refused():
+    robot = load_urdf_robot("lwr", "urdf/lwr4p.urdf", distribution="wbopt")
+    robot.urdf_source = None  # e.g. a model built in code
+    with pytest.raises(ConfigError, match=r"^constraints.link_clearance='lwr': needs a robot loaded from a URDF$"):
+        LinkClearance(robot, Box("b", [1.0, 0.0, 0.5], [0.1, 0.1, 0.1]))
 
 
 def test_nothing_simulated_gives_zeros(lwr):

@@ -39,7 +39,8 @@ class LinkClearance(Constraint):
         chosen = known if links is None else [str(n) for n in links]
         for i, name in enumerate(chosen):
             if name not in known:
-                raise ConfigError(f"constraints.link_clearance.links[{i}]", name, f"no link with geometry (have {known})")
+                raise ConfigError(f"constraints.link_clearance.links[{i}]", name,
+                                  f"no link with geometry (have {known})")
         if not chosen:
             raise ConfigError("constraints.link_clearance.links", [], "at least one link is needed")
         self.clearance = float(clearance)

@@ -140,7 +140,7 @@ class RolloutProblem:
         cols.update({f"q_{j}_deg": np.degrees(tr.q[:, i]) for i, j in enumerate(robot.joint_names)})
         cols.update({f"tau_{j}": tr.tau[:, i] for i, j in enumerate(robot.joint_names)})
         # The fitness frames (hands): the first as hand_*/goal_*, any further k-th as hand{k}_*/goal{k}_*.
-        for k, goal in enumerate(getattr(self.fitness, "goals", [self.fitness.goal])):
+        for k, goal in enumerate(self.fitness.goals):
             tag = "" if k == 0 else str(k + 1)
             cols.update({f"hand{tag}_{axis}_m": tr.points[:, k, i] for i, axis in enumerate("xyz")})
             cols[f"goal{tag}_distance_m"] = np.linalg.norm(tr.points[:, k] - goal, axis=1)

@@ -175,9 +175,9 @@ def _path_axis(ax, traj, scene, i: int, j: int) -> None:
                                        label="obstacle" if k == 0 else None))
     for k, tag in enumerate(tags):
         hand, colour = [f"hand{tag}_{a}_m" for a in axis], _HAND_COLOURS[k % len(_HAND_COLOURS)]
-        name = "hand" if len(tags) == 1 else f"hand {k + 1}"
+        name, start = ("hand", "start") if len(tags) == 1 else (f"hand {k + 1}", f"hand {k + 1} start")
         ax.plot(traj[hand[i]], traj[hand[j]], color=colour, label=name)
-        ax.plot(traj[hand[i]].iloc[0], traj[hand[j]].iloc[0], "o", color=colour, label="start" if len(tags) == 1 else f"{name} start")
+        ax.plot(traj[hand[i]].iloc[0], traj[hand[j]].iloc[0], "o", color=colour, label=start)
         if f"goal{tag}_{axis[i]}_m" in traj:
             ax.plot(traj[f"goal{tag}_{axis[i]}_m"].iloc[0], traj[f"goal{tag}_{axis[j]}_m"].iloc[0], "*", ms=12,
                     color="tab:green", label="goal" if k == 0 else None)
