@@ -11,6 +11,9 @@ defaults:
   - optimizer: cca
   - _self_
   - experiment: jaco_wall
+  # An experiment's start per controller (start/<experiment>_<controller>.yaml, merged into
+  # optimizer), where the controllers' parameters mean different things; none: the preset's x0.
+  - optional start: ${experiment}_${controller}
 
 experiment_name: ???
 seed: 1

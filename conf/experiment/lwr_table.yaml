@@ -3,10 +3,11 @@
 # run with controller=uf or controller=ghc (2 priorities each, × 5 RBFs = 10 parameters).
 # The thesis ran CMA-ES from random parameters (optimizer=cmaes optimizer.x0=random: exploration 0.1, 80
 # generations of pycma's default 10); with check points along the whole links it finds no
-# collision-free candidate in 800 rollouts (seeds 1, 2), so the default is the safe cca
-# from each controller's idle profile (optimizer.x0=idle: UF all α = 0, holding the start;
-# GHC all α_ij = 1, every task in the other's null space). From the GHC's all-zero profile
-# (both tasks at once: the forearm hits the plate) cca found no feasible point in 10 of 10 runs.
+# collision-free candidate in 800 rollouts (seeds 1, 2), so the default is the safe cca. The
+# UF starts from the hand task pulsed on at t ≈ 2.5 s (start/lwr_table_uf.yaml), the GHC and
+# placo from their idle profiles (optimizer.x0=idle: GHC all α_ij = 1, every task in the
+# other's null space). From the GHC's all-zero profile (both tasks at once: the forearm hits
+# the plate) cca found no feasible point in 10 of 10 runs.
 defaults:
   - override /robot: lwr
   - override /scene: lwr_table
