@@ -42,7 +42,7 @@ def test_zero_uf_priorities_hold_the_arm_still_and_are_feasible():
 
 def test_the_posture_swings_the_arm_over_the_plate_without_touching_it():
     """The framework's posture [0, 90, 0, -90, 0, 90, 0]° is not the start qz (joint 1 at -90°):
-    the posture task alone turns the arm to +x, above the plate, and every check point keeps 7 cm."""
+    the posture task alone turns the arm to +x, above the plate, and every link keeps 1 cm."""
     p = problem_of("experiment=lwr_table", "controller=uf")
     x = np.zeros(p.dimension)
     x[5:] = 12.0  # α_posture = 1
@@ -71,7 +71,7 @@ def test_reaching_straight_at_the_goal_hits_the_plate(controller):
     ev = p.evaluate(x)
     assert ev.status == "ok" and not ev.feasible
     hit = [n for n, g in zip(p.constraint_names, ev.g) if g > 0]
-    assert "table_lwr_ee" in hit
+    assert {"table_lwr_link_5_link", "table_lwr_link_7_link"} <= set(hit)  # forearm and wrist
 
 
 def test_rb_constraint_counts_and_feasible_start():
@@ -179,3 +179,48 @@ def test_idle_start_is_feasible_for_both_controllers():
         ev = p.evaluate(x0)
         assert ev.status == "ok" and ev.feasible, controller
     assert not p.evaluate(p.bounds[0]).feasible  # the GHC's α = 0
+
+
+UF_START = [0, 12, 0, 0, 0, 0, 0, 0, 0, 0]  # conf/start/lwr_table_uf.yaml
+
+
+def test_each_controller_gets_its_own_start_on_the_lwr_table():
+    """start/<experiment>_<controller>.yaml is merged into optimizer: the UF's hand pulse; the GHC
+    and placo have none and keep the preset's idle start; an experiment without one keeps its own."""
+    assert list(compose_config(["experiment=lwr_table", "controller=uf"]).optimizer.x0) == UF_START
+    for controller in ("ghc", "placo"):
+        assert compose_config(["experiment=lwr_table", f"controller={controller}"]).optimizer.x0 == "idle"
+    assert compose_config(["experiment=lwr_table", "controller=uf", "optimizer.x0=random"]).optimizer.x0 == "random"
+    assert compose_config(["experiment=lwr_table", "controller=uf", "optimizer=cmaes"]).optimizer.x0 == UF_START
+    assert compose_config(["experiment=jaco_wall"]).optimizer.x0 == "baseline"
+
+
+def test_a_users_folder_gives_its_experiment_a_start(tmp_path):
+    (tmp_path / "start").mkdir()
+    (tmp_path / "start" / "g06_uf.yaml").write_text("# @package optimizer\nx0: [14.0, 0.5]\n")
+    cfg = compose_config(["experiment=g06", f"hydra.searchpath=[file://{tmp_path}]"])
+    assert list(cfg.optimizer.x0) == [14.0, 0.5]
+    assert compose_config(["experiment=g06"]).optimizer.x0 == "start"
+
+
+def test_the_ufs_start_pushes_the_flange_to_the_goal_and_clips_the_plates_edge():
+    """The hand task on around t = 2.5 s only: the flange is at p* by 3.5 s and stays with no task
+    acting; only the wrist's capsule comes inside its 1 cm (it clips the plate's edge by 1.75 cm)."""
+    p = problem_of("experiment=lwr_table", "controller=uf")
+    traj = p.simulate(np.array(UF_START, float))
+    ev = p.assess(traj)
+    at = {s: int(np.argmin(np.abs(traj.t - s))) for s in (1.5, 2.5, 3.5, 5.0)}
+    np.testing.assert_allclose([traj.alpha[at[s], 0] for s in (1.5, 2.5, 5.0)], [0.746, 0.971, 0.006], atol=2e-3)
+    assert np.all(traj.alpha[:, 1] < 1e-9)  # the posture never acts
+    assert np.linalg.norm(traj.points[at[3.5], 0] - [0.6, 0.0, 0.15]) < 0.005 and ev.final_error < 0.01
+    hit = {n: g for n, g in zip(p.constraint_names, ev.g) if g > 0}
+    assert list(hit) == ["table_lwr_link_7_link"] and hit["table_lwr_link_7_link"] == pytest.approx(0.0275, abs=5e-4)
+
+
+def test_cca_from_the_ufs_start_reaches_the_goal_under_the_plate_safely(tmp_path):
+    """The default optimizer from that start: a feasible best with the flange within 2 cm of p*
+    after 60 rollouts (seed 3; the study's 20 seeds: README)."""
+    out = tmp_path / "reach"
+    run_app("experiment=lwr_table", "controller=uf", "seed=3", "budget=60", "video=false", f"hydra.run.dir={out}")
+    best = json.loads((out / "best.json").read_text())
+    assert best["feasible"] and best["final_errors_m"][0] < 0.02

@@ -1,18 +1,12 @@
-# Collision with the plate is the only constraint of §4.1.4 (plus rollout_diverged). The LWR's
-# links are ~12 cm thick (verify's full-geometry check models them as 6 cm capsules), so the
-# points on the link axes keep 7 cm from the plate: every 10 cm along the upper arm and the
-# forearm, the elbow, the wrist and the flange.
+# Collision with the plate is the only constraint of §4.1.4 (plus rollout_diverged); the LWR's
+# joint limits are not among them (README: the learned reaches exceed them). Every link is a
+# 6 cm capsule along its axis (the links are ~12 cm thick; no mesh ships with the LWR) and keeps
+# 1 cm from the plate, checked every 10th control step and the last; a link inside the plate is
+# graded by its depth. Check points on the link axes (7 cm, the preset before) missed a GHC
+# best whose forearm cut the plate's edge by 3.2 mm between them (verify, 20-seed study).
 table:
-  _target_: wbopt.objectives.ObstacleDistance
+  _target_: wbopt.objectives.LinkClearance
   obstacle: table
-  d_min: 0.07     # m
-  points:
-    - {frame: lwr_dh_2, offset: [0.0, 0.0, 0.1]}     # upper arm
-    - {frame: lwr_dh_2, offset: [0.0, 0.0, 0.2]}
-    - {frame: lwr_dh_2, offset: [0.0, 0.0, 0.3]}
-    - {frame: lwr_dh_3}                              # elbow
-    - {frame: lwr_dh_4, offset: [0.0, 0.0, 0.1]}     # forearm
-    - {frame: lwr_dh_4, offset: [0.0, 0.0, 0.195]}
-    - {frame: lwr_dh_4, offset: [0.0, 0.0, 0.29]}
-    - {frame: lwr_dh_5}                              # wrist
-    - {frame: lwr_ee}                                # flange
+  clearance: 0.01     # m
+  stride: 10          # control steps
+  capsule_radius: 0.06   # m, as verify's full-geometry check

@@ -1,10 +1,9 @@
 # @package optimizer
 # The UF's start on lwr_table (experiment/lwr_table.yaml; the GHC and placo start idle): the
 # hand task pulsed on around the second RBF centre (α_ee 0.75 at 1.5 s, 0.97 at 2.5 s, 0.01 at
-# 5 s), the posture off: the flange is pushed to p* (there by 2.5 s) and stays, under joint
+# 5 s), the posture off: the flange is pushed to p* (within 5 mm by 3.5 s) and stays, under joint
 # damping, with no task acting. Of the thesis' two tasks the posture alone lifts the flange
 # above the plate's near edge and both at once stop it on the plate. Infeasible as it is (the
-# flange passes 4.1 cm from the plate's edge, inside its 7 cm clearance); cca's feasibility
-# phase mends it. From the idle start (all α = 0) 1 of 10 seeds found the way under the plate,
+# wrist's capsule clips the plate's edge by 1.75 cm); cca's feasibility phase mends it. From the idle start (all α = 0) 1 of 10 seeds found the way under the plate,
 # from four uniform random starts 1 of 4 (README).
 x0: [0, 12, 0, 0, 0,   0, 0, 0, 0, 0]   # ee_w0..w4, posture_w0..w4
