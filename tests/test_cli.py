@@ -95,6 +95,20 @@ def test_a_users_config_folder_is_read_and_its_mistakes_named_in_one_line(tmp_pa
     assert json.loads((tmp_path / "runs/mine/uf-cca-seed1/status.json").read_text())["status"] == "done"
 
 
+def test_a_start_that_does_not_exist_is_one_line(tmp_path):
+    """The start group is optional, so Hydra would drop a misspelt one silently."""
+    line = one_error_line(wbopt("experiment=g06", "start=lwr_table_ufx", cwd=tmp_path))
+    assert line == "wbopt: error: start='lwr_table_ufx': no such config (available: lwr_table_uf)"
+    assert not (tmp_path / "runs").exists()
+    user = tmp_path / "mine"
+    (user / "start").mkdir(parents=True)
+    (user / "start" / "g06_uf.yaml").write_text("# @package optimizer\nx0: [14.0, 0.5]\n")
+    out = wbopt("-cd", str(user), "experiment=g06", "budget=2", cwd=tmp_path)  # read as g06's start
+    assert out.returncode == 0, out.stderr[-2000:]
+    saved = (tmp_path / "runs/g06/cca-seed1,budget=2/config.yaml").read_text()
+    assert "x0:\n  - 14.0\n  - 0.5\n" in saved or "x0: [14.0, 0.5]" in saved, saved
+
+
 def test_a_missing_config_dir_is_one_line(tmp_path):
     line = one_error_line(wbopt("--config-dir", str(tmp_path / "nope"), "experiment=g06", cwd=tmp_path))
     assert line.startswith("wbopt: error: --config-dir=") and line.endswith("no such directory")

@@ -46,7 +46,7 @@ def test_every_controller_composes_with_the_lwr_table(controller):
     names = exp.problem.controller.priority_names
     assert names == {"uf": ["ee", "posture"], "placo": ["ee", "posture"],
                      "ghc": ["ee_under_posture", "posture_under_ee"]}[controller]
-    assert exp.problem.dimension == 10 and len(exp.problem.constraint_names) == 10  # 9 check points + rollout_diverged
+    assert exp.problem.dimension == 10 and len(exp.problem.constraint_names) == 5  # links 1, 3, 5, 7 + rollout_diverged
 
 
 def wbopt(*args, cwd):

@@ -168,7 +168,7 @@ def test_rb_benchmarks_through_study_381(tmp_path):
 
 def test_idle_start_is_feasible_for_both_controllers():
     """optimizer.x0=idle: UF all α = 0 (no task acts), GHC all α_ij = 1 (every task in the other's
-    null space); with all α_ij = 0 the GHC adds both tasks and drives the flange into the plate."""
+    null space); with all α_ij = 0 the GHC adds both tasks and drives the forearm into the plate."""
     from wbopt.run.build import start_point
 
     for controller, alpha in (("uf", 0.0), ("ghc", 1.0)):
@@ -178,7 +178,8 @@ def test_idle_start_is_feasible_for_both_controllers():
         np.testing.assert_array_equal(x0, p.bounds[1] if alpha else p.bounds[0])
         ev = p.evaluate(x0)
         assert ev.status == "ok" and ev.feasible, controller
-    assert not p.evaluate(p.bounds[0]).feasible  # the GHC's α = 0
+    ev = p.evaluate(p.bounds[0])  # the GHC's α = 0
+    assert [n for n, g in zip(p.constraint_names, ev.g) if g > 0] == ["table_lwr_link_5_link"]  # the forearm
 
 
 UF_START = [0, 12, 0, 0, 0, 0, 0, 0, 0, 0]  # conf/start/lwr_table_uf.yaml

@@ -1,6 +1,7 @@
 # Collision with the plate is the only constraint of §4.1.4 (plus rollout_diverged); the LWR's
-# joint limits are not among them (README: the learned reaches exceed them). Every link is a
-# 6 cm capsule along its axis (the links are ~12 cm thick; no mesh ships with the LWR) and keeps
+# joint limits are not among them (README: the learned reaches exceed them). Links 1, 3, 5
+# and 7 (the others have no length in the DH model) are capsules of radius 6 cm along their
+# axes (the links are ~12 cm thick; no mesh ships with the LWR); each keeps
 # 1 cm from the plate, checked every 10th control step and the last; a link inside the plate is
 # graded by its depth. Check points on the link axes (7 cm, the preset before) missed a GHC
 # best whose forearm cut the plate's edge by 3.2 mm between them (verify, 20-seed study).

@@ -103,6 +103,7 @@ def job_configs(args: argparse.Namespace):
         mode = hydra.get_mode(config_name=config_name, overrides=args.overrides)
         if not (args.multirun or mode == RunMode.MULTIRUN):
             cfg = hydra.compose_config(config_name, args.overrides, run_mode=RunMode.RUN)
+            _check_start_choice(cfg, hydra.config_loader.get_group_options("start"))
             task = _task_config(cfg)
             _check_output_dir(cfg, multirun=False)
             yield "", task
@@ -121,6 +122,7 @@ def job_configs(args: argparse.Namespace):
                 cfg = hydra.config_loader.load_sweep_config(master_config=master, sweep_overrides=list(overrides))
                 composed[others] = (cfg, _task_config(cfg))
             full, cfg = composed[others]
+            _check_start_choice(full, hydra.config_loader.get_group_options("start"))
             seeds = [o for o in overrides if o.startswith("seed=")]
             if seeds:
                 seed = OverridesParser.create().parse_override(seeds[-1]).value()
@@ -134,6 +136,17 @@ def job_configs(args: argparse.Namespace):
             yield f"job #{number} ({' '.join(overrides)}): " if len(jobs) > 1 else "", cfg
     finally:
         GlobalHydra.instance().clear()
+
+
+def _check_start_choice(cfg: DictConfig, options: list[str]) -> None:
+    """`start` is optional (most experiments have no start/<experiment>_<controller>.yaml), so
+    Hydra drops a named one it cannot find: a `start=` given by hand must exist."""
+    from wbopt.errors import ConfigError
+
+    choices = cfg.hydra.runtime.choices
+    chosen, default = choices.get("start"), f"{choices.get('experiment')}_{choices.get('controller')}"
+    if chosen is not None and chosen != default and chosen not in options:
+        raise ConfigError("start", chosen, f"no such config (available: {', '.join(options) or 'none'})")
 
 
 def _config_key(cfg: DictConfig) -> str:
