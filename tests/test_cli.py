@@ -11,6 +11,7 @@ from pathlib import Path
 
 import pandas as pd
 import pytest
+import yaml
 
 ROOT = Path(__file__).resolve().parents[1]
 PANDA = ROOT / "examples" / "panda_wall"
@@ -99,14 +100,18 @@ def test_a_start_that_does_not_exist_is_one_line(tmp_path):
     """The start group is optional, so Hydra would drop a misspelt one silently."""
     line = one_error_line(wbopt("experiment=g06", "start=lwr_table_ufx", cwd=tmp_path))
     assert line == "wbopt: error: start='lwr_table_ufx': no such config (available: lwr_table_uf)"
+    # found while job #1 is composed, before it is handed on: named as job #1, not as the job before
+    line = one_error_line(wbopt("-m", "experiment=lwr_table", "controller=uf", "start=lwr_table_uf,nope", cwd=tmp_path))
+    assert line == ("wbopt: error: job #1 (experiment=lwr_table controller=uf start=nope): "
+                    "start='nope': no such config (available: lwr_table_uf)")
     assert not (tmp_path / "runs").exists()
     user = tmp_path / "mine"
     (user / "start").mkdir(parents=True)
     (user / "start" / "g06_uf.yaml").write_text("# @package optimizer\nx0: [14.0, 0.5]\n")
     out = wbopt("-cd", str(user), "experiment=g06", "budget=2", cwd=tmp_path)  # read as g06's start
     assert out.returncode == 0, out.stderr[-2000:]
-    saved = (tmp_path / "runs/g06/cca-seed1,budget=2/config.yaml").read_text()
-    assert "x0:\n  - 14.0\n  - 0.5\n" in saved or "x0: [14.0, 0.5]" in saved, saved
+    saved = yaml.safe_load((tmp_path / "runs/g06/cca-seed1,budget=2/config.yaml").read_text())
+    assert saved["optimizer"]["x0"] == [14.0, 0.5]
 
 
 def test_a_missing_config_dir_is_one_line(tmp_path):

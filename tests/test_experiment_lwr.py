@@ -196,14 +196,6 @@ def test_each_controller_gets_its_own_start_on_the_lwr_table():
     assert compose_config(["experiment=jaco_wall"]).optimizer.x0 == "baseline"
 
 
-def test_a_users_folder_gives_its_experiment_a_start(tmp_path):
-    (tmp_path / "start").mkdir()
-    (tmp_path / "start" / "g06_uf.yaml").write_text("# @package optimizer\nx0: [14.0, 0.5]\n")
-    cfg = compose_config(["experiment=g06", f"hydra.searchpath=[file://{tmp_path}]"])
-    assert list(cfg.optimizer.x0) == [14.0, 0.5]
-    assert compose_config(["experiment=g06"]).optimizer.x0 == "start"
-
-
 def test_the_ufs_start_pushes_the_flange_to_the_goal_and_clips_the_plates_edge():
     """The hand task on around t = 2.5 s only: the flange is at p* by 3.5 s and stays with no task
     acting; only the wrist's capsule comes inside its 1 cm (it clips the plate's edge by 1.75 cm)."""

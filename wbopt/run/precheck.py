@@ -101,9 +101,10 @@ def job_configs(args: argparse.Namespace):
     try:
         hydra = Hydra.create_main_hydra2(task_name="app", config_search_path=_search_path(args.config_dir))
         mode = hydra.get_mode(config_name=config_name, overrides=args.overrides)
+        starts = hydra.config_loader.get_group_options("start")
         if not (args.multirun or mode == RunMode.MULTIRUN):
             cfg = hydra.compose_config(config_name, args.overrides, run_mode=RunMode.RUN)
-            _check_start_choice(cfg, hydra.config_loader.get_group_options("start"))
+            _check_start_choice(cfg, starts)
             task = _task_config(cfg)
             _check_output_dir(cfg, multirun=False)
             yield "", task
@@ -117,25 +118,46 @@ def job_configs(args: argparse.Namespace):
             jobs = [fixed]
         composed: dict[tuple, DictConfig] = {}  # jobs that differ only in their seed: composed once
         for number, overrides in enumerate(jobs):
-            others = tuple(o for o in overrides if not o.startswith("seed="))
-            if others not in composed:
-                cfg = hydra.config_loader.load_sweep_config(master_config=master, sweep_overrides=list(overrides))
-                composed[others] = (cfg, _task_config(cfg))
-            full, cfg = composed[others]
-            _check_start_choice(full, hydra.config_loader.get_group_options("start"))
-            seeds = [o for o in overrides if o.startswith("seed=")]
-            if seeds:
-                seed = OverridesParser.create().parse_override(seeds[-1]).value()
-                with open_dict(full):
-                    full.seed = seed  # the shared full config: only its folder is read, just below
-            _check_output_dir(full, multirun=True)
-            cfg = cfg.copy()
-            if seeds:
-                with open_dict(cfg):
-                    cfg.seed = seed
-            yield f"job #{number} ({' '.join(overrides)}): " if len(jobs) > 1 else "", cfg
+            label = f"job #{number} ({' '.join(overrides)}): " if len(jobs) > 1 else ""
+            try:
+                cfg = _sweep_job(hydra, master, overrides, composed, starts)
+            except Exception as exc:  # noqa: BLE001 - named by precheck, with this job's label
+                raise JobFailure(label) from exc
+            yield label, cfg
     finally:
         GlobalHydra.instance().clear()
+
+
+def _sweep_job(hydra, master: DictConfig, overrides: list[str], composed: dict, starts: list[str]) -> DictConfig:
+    """One job of a basic sweep: composed (once for jobs that differ only in their seed), its
+    start choice and run folder checked; the task config with its seed."""
+    from hydra.core.override_parser.overrides_parser import OverridesParser
+
+    others = tuple(o for o in overrides if not o.startswith("seed="))
+    if others not in composed:
+        cfg = hydra.config_loader.load_sweep_config(master_config=master, sweep_overrides=list(overrides))
+        composed[others] = (cfg, _task_config(cfg))
+    full, cfg = composed[others]
+    _check_start_choice(full, starts)
+    seeds = [o for o in overrides if o.startswith("seed=")]
+    if seeds:
+        seed = OverridesParser.create().parse_override(seeds[-1]).value()
+        with open_dict(full):
+            full.seed = seed  # the shared full config: only its folder is read, just below
+    _check_output_dir(full, multirun=True)
+    cfg = cfg.copy()
+    if seeds:
+        with open_dict(cfg):
+            cfg.seed = seed
+    return cfg
+
+
+class JobFailure(Exception):
+    """A sweep job that failed while being composed or checked: its label; the cause chained."""
+
+    def __init__(self, label: str):
+        super().__init__(label)
+        self.label = label
 
 
 def _check_start_choice(cfg: DictConfig, options: list[str]) -> None:
@@ -143,9 +165,9 @@ def _check_start_choice(cfg: DictConfig, options: list[str]) -> None:
     Hydra drops a named one it cannot find: a `start=` given by hand must exist."""
     from wbopt.errors import ConfigError
 
-    choices = cfg.hydra.runtime.choices
-    chosen, default = choices.get("start"), f"{choices.get('experiment')}_{choices.get('controller')}"
-    if chosen is not None and chosen != default and chosen not in options:
+    given = any(o.split("=", 1)[0] == "start" for o in cfg.hydra.overrides.task)
+    chosen = cfg.hydra.runtime.choices.get("start")
+    if given and chosen not in options:
         raise ConfigError("start", chosen, f"no such config (available: {', '.join(options) or 'none'})")
 
 
@@ -171,10 +193,10 @@ def precheck(args: argparse.Namespace, argv: list[str]) -> str | None:
             if key not in built:
                 prepare(cfg)
                 built.add(key)
-    except ConfigError as exc:
-        return label + str(exc)
-    except Exception as exc:  # noqa: BLE001 - Hydra/OmegaConf composition errors, on one line
-        return label + composition_message(exc, argv)
+    except Exception as exc:  # noqa: BLE001 - ours, or Hydra/OmegaConf composition errors: one line
+        if isinstance(exc, JobFailure):  # raised before its job was yielded: its label, not the last one's
+            label, exc = exc.label, exc.__cause__
+        return label + (str(exc) if isinstance(exc, ConfigError) else composition_message(exc, argv))
     return None
 
 
