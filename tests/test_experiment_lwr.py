@@ -217,3 +217,29 @@ def test_cca_from_the_ufs_start_reaches_the_goal_under_the_plate_safely(tmp_path
     run_app("experiment=lwr_table", "controller=uf", "seed=3", "budget=60", "video=false", f"hydra.run.dir={out}")
     best = json.loads((out / "best.json").read_text())
     assert best["feasible"] and best["final_errors_m"][0] < 0.02
+
+
+def test_the_ghcs_rest_pose_at_the_goal_is_the_posture_in_the_hands_null_space_and_collides():
+    """With the hand strictly above the posture (all a GHC's priorities can do: the full-rank posture
+    is never projected out), the arm comes to rest at the minimum of ‖q − q*‖² on {fk(q) = p*}
+    (analysis/ghc_equilibria.py); the rollout ends there, with the wrist's capsule 5.04 cm too close.
+    Every other rest pose found from 60 starts is inside the plate or past a joint limit."""
+    sys.path.insert(0, str(ROOT / "analysis"))
+    import ghc_equilibria as eq
+
+    overrides = ["experiment=lwr_table", "controller=ghc", "controller.torque_regularization=1e-6"]
+    robot, hand, posture, clearance = eq.build(overrides)
+    poses = eq.rest_poses(robot, hand.frame_id, hand.goal, posture.goal, 60, np.random.default_rng(1))
+    nearest = poses[0]
+    np.testing.assert_allclose(np.rad2deg(nearest), [0, 141.8, 0, -86.9, 0, 99.7, 0], atol=0.1)
+    assert eq.null_space_residual(robot, hand.frame_id, nearest, posture.goal) < 1e-6
+    assert eq.assess(robot, clearance, nearest)["max_violation_m"] == pytest.approx(0.0504, abs=2e-4)
+    for q in poses:
+        a = eq.assess(robot, clearance, q)
+        assert a["max_violation_m"] > 0 or a["limit_excess_deg"] > 80
+    p = problem_of(*overrides)
+    x = np.zeros(p.dimension)
+    x[5:] = 12.0  # ee_under_posture = 0, posture_under_ee = 1
+    traj = p.simulate(x)
+    assert np.linalg.norm(traj.points[-1, 0] - hand.goal) < 1e-3
+    np.testing.assert_allclose(traj.q[-1], nearest, atol=np.deg2rad(0.5))

@@ -4,7 +4,7 @@ The commands are read from the README's ```bash blocks (continuation lines joine
 dropped); only the first two (install + default run, the tests) are left to CI itself. Each
 `wbopt` command keeps its experiments, optimizers, controllers and sweep folders but gets a
 budget of 4 rollouts of 0.2 s, at most 2 seeds per range or list and 2 optuna trials, the COCO runner one instance in
-dimension 2 at budget 2·n, the census 2 samples, so the analysis commands after them read real (small) run folders.
+dimension 2 at budget 2·n, the census 2 samples, the GHC's rest poses 5 starts, so the analysis commands after them read real (small) run folders.
 """
 
 import re
@@ -56,6 +56,8 @@ def tiny(argv: list[str]) -> list[str]:
             args = [("2" if i and args[i - 1] == "--samples" else a) for i, a in enumerate(args)] + ["sim.duration=0.2"]
         elif args[0].startswith("analysis/"):
             args = [str(ROOT / args[0]), *args[1:]]
+            if args[0].endswith("ghc_equilibria.py"):  # 5 starts at p* and at one goal 2 cm away
+                args += ["--starts", "5", "--goals", "1"]
         return [sys.executable, *args]
     raise AssertionError(f"README command of an unknown kind: {' '.join(argv)}")
 
