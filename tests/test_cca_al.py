@@ -1,0 +1,52 @@
+"""cca then pycma's AL: the switch point, what is handed over, and a best that is always feasible."""
+
+import numpy as np
+import pytest
+
+from wbopt.errors import ConfigError
+from wbopt.optim import CCAThenAL, OnePlusOneCCA, PycmaAugmentedLagrangian
+
+N = 10
+BOX = (np.full(N, -5.0), np.full(N, 5.0))
+
+
+def sphere_with_halfspace(X):
+    X = np.atleast_2d(X)
+    return np.sum(X**2, axis=1), (1.0 - X[:, 0])[:, None]
+
+
+def test_cca_runs_its_share_then_the_al_starts_from_its_best_with_its_spread():
+    opt = CCAThenAL(N, np.full(N, 2.0), 0.1, BOX, seed=4, budget=1000, cca_fraction=0.2)
+    stages, handed = [], None
+    while not opt.stop():
+        before = opt.inner
+        X = opt.ask()
+        if opt.inner is not before:  # the switch happened in this ask
+            assert isinstance(before, OnePlusOneCCA) and isinstance(opt.inner, PycmaAugmentedLagrangian)
+            assert opt.evaluations == 200 and before.result.feasible
+            np.testing.assert_array_equal(opt.inner.x0, before.result.x)
+            spread = before.sigma * np.linalg.norm(before.A, axis=1) / 10.0  # box width 10
+            assert opt.inner.sigma0 == pytest.approx(np.sqrt(np.mean(spread**2)), rel=1e-12)
+            handed = opt.evaluations
+        stages += [opt.stage] * len(X)
+        opt.tell(X, *sphere_with_halfspace(X))
+        assert opt.result.feasible  # the start is feasible: the best never is not
+    assert handed == 200 and stages[:200] == [0] * 200 and set(stages[200:]) == {1}
+    assert opt.evaluations == 1000 and 1.0 <= opt.result.cost < 1.0 + 1e-3
+
+
+def test_the_best_of_both_stages_is_kept():
+    opt = CCAThenAL(N, np.full(N, 2.0), 0.1, BOX, seed=1, budget=300, cca_fraction=0.5)
+    seen = []
+    while not opt.stop():
+        X = opt.ask()
+        f, g = sphere_with_halfspace(X)
+        seen += [c for c, v in zip(f, g[:, 0]) if v <= 0]
+        opt.tell(X, f, g)
+    assert opt.result.cost == min(seen)
+
+
+@pytest.mark.parametrize("fraction", [0, 1, -0.1, True, "half"])
+def test_a_fraction_outside_zero_one_is_refused(fraction):
+    with pytest.raises(ConfigError, match=r"^optimizer\.make\.cca_fraction=.*: must be in \(0, 1\) \(share of the budget\)$"):
+        CCAThenAL(N, np.zeros(N), 0.1, BOX, seed=1, budget=100, cca_fraction=fraction)

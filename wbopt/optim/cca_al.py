@@ -1,0 +1,74 @@
+"""CCA first, then pycma's augmented Lagrangian from CCA's best feasible point, within one budget.
+
+On COCO's bbob-constrained suite `cca` reaches more targets than pycma's AL up to 100·d
+evaluations in every dimension, and fewer by 1000·d from 3-D on (README): the (1+1)-CMA-ES
+learns the ill-conditioned functions' covariance slowly, the (μ/μ_w, λ)-CMA-ES's rank-μ update
+faster. This method runs `cca` for `cca_fraction` of the budget and hands over its best
+feasible point and its current step size (σ·rms of A's rows, relative to the box width) to
+`pycma_al` for the rest. The best feasible point over both stages is the result (the base
+class keeps it), so no infeasible incumbent is ever reported; the AL's own mean may leave the
+feasible region, as pycma_al's does. The table's `stage` is 0 (cca) or 1 (AL).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from wbopt.errors import ConfigError
+from wbopt.optim.base import Optimizer, derive_seed
+from wbopt.optim.cca import OnePlusOneCCA
+from wbopt.optim.pycma_al import PycmaAugmentedLagrangian
+
+
+class CCAThenAL(Optimizer):
+    """`cca` for ⌊cca_fraction · budget⌋ evaluations (at least 1), then `pycma_al` from its best."""
+
+    def __init__(self, dimension, x0, sigma0: float, bounds, seed, budget, cca_fraction: float = 0.05,
+                 popsize: int | None = None):
+        super().__init__(dimension, x0, sigma0, bounds, seed, budget)
+        if isinstance(cca_fraction, bool) or not (isinstance(cca_fraction, (int, float)) and 0 < cca_fraction < 1):
+            raise ConfigError("optimizer.make.cca_fraction", cca_fraction, "must be in (0, 1) (share of the budget)")
+        self.popsize = popsize
+        first = max(1, int(np.floor(cca_fraction * self.budget)))
+        self.inner = OnePlusOneCCA(self.n, self.x0, self.sigma0, (self.lower, self.upper),
+                                   derive_seed(self.seed, "cca"), first)
+        self.index = 0
+
+    def handover_sigma(self) -> float:
+        """CCA's current spread per coordinate, as a fraction of the box width (rms over coordinates)."""
+        cca = self.inner
+        spread = cca.sigma * np.sqrt(np.einsum("ij,ij->i", cca.A, cca.A))
+        return float(max(np.sqrt(np.mean((spread / self.width) ** 2)), 1e-12))
+
+    def _switch(self) -> None:
+        x = self.inner.result.x if self.inner.result.x is not None else self.x0
+        sigma = self.handover_sigma()
+        self.inner.close()
+        self.inner = PycmaAugmentedLagrangian(self.n, x, sigma, (self.lower, self.upper),
+                                              derive_seed(self.seed, "al"), self.budget - self.evaluations,
+                                              popsize=self.popsize)
+        self.index = 1
+
+    def ask(self) -> np.ndarray:
+        if self.index == 0 and self.inner.stop() and self.evaluations < self.budget:
+            self._switch()
+        X = np.atleast_2d(self.inner.ask())
+        return X[: self.budget - self.evaluations]
+
+    def _tell(self, X, costs, G) -> None:
+        self.inner.tell(X, costs, G, self.last_terms)
+
+    def close(self) -> None:
+        self.inner.close()
+
+    @property
+    def stage(self) -> int:
+        return self.index
+
+    @property
+    def needs_infeasible_cost(self) -> bool:
+        return self.inner.needs_infeasible_cost
+
+    @property
+    def incumbent_violation(self) -> float:
+        return self.inner.incumbent_violation
