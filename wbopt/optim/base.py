@@ -127,3 +127,29 @@ class Optimizer(ABC):
             return OptimResult(self._best_x, self._best_cost, self._best_g, True, self.evaluations)
         _, x, cost, g = self._least
         return OptimResult(x, cost, g, False, self.evaluations)
+
+
+class Delegating(Optimizer):
+    """An optimizer that runs another, `self.inner`, and replaces it as it goes (restarts,
+    stages): tell, close, the incumbent and whether infeasible costs are read are the inner's.
+    A subclass sets `inner` in its constructor and asks it (capped at the run's budget)."""
+
+    inner: Optimizer
+
+    def _ask_inner(self) -> np.ndarray:
+        X = np.atleast_2d(self.inner.ask())
+        return X[: self.budget - self.evaluations]  # never past the run's budget
+
+    def _tell(self, X, costs, G) -> None:
+        self.inner.tell(X, costs, G, self.last_terms)
+
+    def close(self) -> None:
+        self.inner.close()
+
+    @property
+    def incumbent_violation(self) -> float:
+        return self.inner.incumbent_violation
+
+    @property
+    def needs_infeasible_cost(self) -> bool:
+        return self.inner.needs_infeasible_cost

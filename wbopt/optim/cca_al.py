@@ -15,12 +15,12 @@ from __future__ import annotations
 import numpy as np
 
 from wbopt.errors import ConfigError
-from wbopt.optim.base import Optimizer, derive_seed
+from wbopt.optim.base import Delegating, derive_seed
 from wbopt.optim.cca import OnePlusOneCCA
 from wbopt.optim.pycma_al import PycmaAugmentedLagrangian
 
 
-class CCAThenAL(Optimizer):
+class CCAThenAL(Delegating):
     """`cca` for ⌊cca_fraction · budget⌋ evaluations (at least 1), then `pycma_al` from its best."""
 
     def __init__(self, dimension, x0, sigma0: float, bounds, seed, budget, cca_fraction: float = 0.05,
@@ -52,23 +52,8 @@ class CCAThenAL(Optimizer):
     def ask(self) -> np.ndarray:
         if self.index == 0 and self.inner.stop() and self.evaluations < self.budget:
             self._switch()
-        X = np.atleast_2d(self.inner.ask())
-        return X[: self.budget - self.evaluations]
-
-    def _tell(self, X, costs, G) -> None:
-        self.inner.tell(X, costs, G, self.last_terms)
-
-    def close(self) -> None:
-        self.inner.close()
+        return self._ask_inner()
 
     @property
     def stage(self) -> int:
         return self.index
-
-    @property
-    def needs_infeasible_cost(self) -> bool:
-        return self.inner.needs_infeasible_cost
-
-    @property
-    def incumbent_violation(self) -> float:
-        return self.inner.incumbent_violation

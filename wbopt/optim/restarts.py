@@ -12,7 +12,7 @@ from __future__ import annotations
 import numpy as np
 
 from wbopt.errors import ConfigError
-from wbopt.optim.base import Optimizer, derive_seed
+from wbopt.optim.base import Delegating, derive_seed
 
 SCHEDULES = ("split", "increasing")
 STARTS = ("random", "x0")
@@ -37,7 +37,7 @@ def check_restart_settings(restarts, schedule: str, start: str, budget: int) -> 
         raise ConfigError("optimizer.restart_start", start, f"expected one of {list(STARTS)}")
 
 
-class Restarts(Optimizer):
+class Restarts(Delegating):
     """Runs `make(dimension, x0, bounds, seed, budget)` `restarts` times in sequence."""
 
     def __init__(self, dimension, x0, bounds, seed, budget, make, restarts: int = 2,
@@ -72,14 +72,7 @@ class Restarts(Optimizer):
     def ask(self) -> np.ndarray:
         if self.inner.stop() and self.index + 1 < len(self.budgets):
             self._next()
-        X = np.atleast_2d(self.inner.ask())
-        return X[: self.budget - self.evaluations]  # never past the run's budget
-
-    def _tell(self, X, costs, G) -> None:
-        self.inner.tell(X, costs, G, self.last_terms)
-
-    def close(self) -> None:
-        self.inner.close()
+        return self._ask_inner()
 
     @property
     def stage(self) -> int:
@@ -88,11 +81,3 @@ class Restarts(Optimizer):
     def stage_results(self) -> list:
         """The current restart's stages (empty for single-stage methods)."""
         return self.inner.stage_results() if hasattr(self.inner, "stage_results") else []
-
-    @property
-    def incumbent_violation(self) -> float:
-        return self.inner.incumbent_violation
-
-    @property
-    def needs_infeasible_cost(self) -> bool:
-        return self.inner.needs_infeasible_cost
