@@ -2,16 +2,17 @@
 
     python analysis/ghc_equilibria.py [--starts 300] [--goals 20] [--tolerance 0.02] [--seed 1] OVERRIDES...
 
-With the hand task strictly above the posture (α_posture_under_hand = 1, which the GHC's
-priorities can at most reach: a full-rank posture task is never projected out), the GHC's
-joint acceleration is q̈ = J⁺b_hand + N_hand(K_p(q* − q) − K_d q̇). The arm is at rest with the
-flange at p exactly where q is a stationary point of ‖q − q*‖² on the self-motion manifold
-{q : fk(q) = p} (N_hand (q* − q) = 0), and stable where that point is a local minimum: a best
-that ends at p is in one of these poses. They are found by SLSQP from `--starts` uniform draws
-q* ± π, for p* and for `--goals` points on the sphere of radius `--tolerance` around it, then
-each distinct minimum is checked against the experiment's own link-clearance constraint and
-the robot's joint limits. Prints one line per distinct minimum at p* and a summary over all
-goals; writes ghc_equilibria.csv beside --out.
+With the hand task exactly strictly above the posture (α_posture_under_hand = 1, which the GHC's
+priorities can at most reach: a full-rank posture task is never projected out; exact only with
+λ_τ ≪ λ, controller.torque_regularization), the GHC's joint acceleration is
+q̈ = J⁺b_hand + N_hand(K_p(q* − q) − K_d q̇). The arm can rest with the flange at its goal p only
+where q is a stationary point of ‖q − q*‖² on the self-motion manifold {q : fk(q) = p}
+(N_hand (q* − q) = 0, a necessary condition), stable where that point is a local minimum. The
+minima are searched by SLSQP from `--starts` uniform draws q* ± π (not exhaustive), for p* and
+for `--goals` random points on the sphere of radius `--tolerance` around it (treated as goals),
+and each distinct one is checked against the experiment's own link-clearance constraint and the
+robot's joint limits. Prints one line per distinct minimum at p* and a summary over all goals;
+writes ghc_equilibria.csv in --out.
 """
 
 from __future__ import annotations
@@ -27,6 +28,8 @@ import pinocchio as pin
 from hydra import compose, initialize_config_module
 from scipy.optimize import minimize
 
+from wbopt.errors import ConfigError
+from wbopt.objectives import LinkClearance
 from wbopt.run.build import build_experiment
 from wbopt.run.tables import atomic_write
 from wbopt.tasks.frame_position import FramePositionTask
@@ -38,9 +41,12 @@ def build(overrides):
         cfg = compose(config_name="config", overrides=list(overrides))
     exp = build_experiment(cfg)
     tasks = exp.problem.controller.tasks
-    hand = next(t for t in tasks if isinstance(t, FramePositionTask))
-    posture = next(t for t in tasks if isinstance(t, JointPostureTask))
-    clearance = [g for g in exp.problem.constraints.groups if hasattr(g, "check")]
+    hand = next((t for t in tasks if isinstance(t, FramePositionTask)), None)
+    posture = next((t for t in tasks if isinstance(t, JointPostureTask)), None)
+    clearance = [g for g in exp.problem.constraints.groups if isinstance(g, LinkClearance)]
+    if hand is None or posture is None or not clearance:
+        raise ConfigError("experiment", cfg.experiment_name,
+                          "needs a frame position task, a joint posture task and a link-clearance constraint")
     return exp.robot, hand, posture, clearance
 
 
@@ -92,9 +98,10 @@ def main(argv=None) -> int:
     ap.add_argument("--out", type=Path, default=Path("runs/ghc_equilibria"))
     ap.add_argument("overrides", nargs="*", default=["experiment=lwr_table", "controller=ghc"])
     args = ap.parse_args(argv)
-    robot, hand, posture, clearance = build(args.overrides or ["experiment=lwr_table", "controller=ghc"])
-    if not clearance:
-        print("ghc_equilibria: error: the experiment has no link-clearance constraint", file=sys.stderr)
+    try:
+        robot, hand, posture, clearance = build(args.overrides)
+    except ConfigError as exc:
+        print(f"ghc_equilibria: error: {exc}", file=sys.stderr)
         return 2
     rng = np.random.default_rng(args.seed)
     goals = np.vstack([hand.goal, hand.goal + sphere_points(args.goals, args.tolerance, rng)])
@@ -108,6 +115,9 @@ def main(argv=None) -> int:
     table = pd.DataFrame(rows)
     args.out.mkdir(parents=True, exist_ok=True)
     atomic_write(args.out / "ghc_equilibria.csv", lambda tmp: table.to_csv(tmp, index=False))
+    if table.empty or not (table["goal"] == 0).any():
+        print("ghc_equilibria: no rest pose found at p*; give more --starts", file=sys.stderr)
+        return 1
     at_goal = table[table["goal"] == 0]
     for _, r in at_goal.iterrows():
         q = ", ".join(f"{r[f'q{i + 1}_deg']:.1f}" for i in range(robot.nv))

@@ -30,20 +30,25 @@ def test_cca_runs_its_share_then_the_al_starts_from_its_best_with_its_spread():
             handed = opt.evaluations
         stages += [opt.stage] * len(X)
         opt.tell(X, *sphere_with_halfspace(X))
-        assert opt.result.feasible  # the start is feasible: the best never is not
+        assert opt.result.feasible  # from a feasible start the result is feasible throughout
     assert handed == 200 and stages[:200] == [0] * 200 and set(stages[200:]) == {1}
     assert opt.evaluations == 1000 and 1.0 <= opt.result.cost < 1.0 + 1e-3
 
 
-def test_the_best_of_both_stages_is_kept():
+def test_a_better_point_of_the_cca_stage_stays_the_result_through_the_al_stage():
+    """Every candidate after the switch costs 100 more: the best must be cca's, not the AL's own."""
     opt = CCAThenAL(N, np.full(N, 2.0), 0.1, BOX, seed=1, budget=300, cca_fraction=0.5)
-    seen = []
+    stage0 = []
     while not opt.stop():
         X = opt.ask()
         f, g = sphere_with_halfspace(X)
-        seen += [c for c, v in zip(f, g[:, 0]) if v <= 0]
+        if opt.stage == 1:
+            f = f + 100.0
+        else:
+            stage0 += [c for c, v in zip(f, g[:, 0]) if v <= 0]
         opt.tell(X, f, g)
-    assert opt.result.cost == min(seen)
+    assert opt.stage == 1 and opt.result.cost == min(stage0)
+    assert opt.inner.result.cost > 100 > opt.result.cost  # the AL's own best is worse
 
 
 @pytest.mark.parametrize("fraction", [0, 1, -0.1, True, "half"])

@@ -4,10 +4,12 @@ On COCO's bbob-constrained suite `cca` reaches more targets than pycma's AL up t
 evaluations in every dimension, and fewer by 1000·d from 3-D on (README): the (1+1)-CMA-ES
 learns the ill-conditioned functions' covariance slowly, the (μ/μ_w, λ)-CMA-ES's rank-μ update
 faster. This method runs `cca` for `cca_fraction` of the budget and hands over its best
-feasible point and its current step size (σ·rms of A's rows, relative to the box width) to
-`pycma_al` for the rest. The best feasible point over both stages is the result (the base
-class keeps it), so no infeasible incumbent is ever reported; the AL's own mean may leave the
-feasible region, as pycma_al's does. The table's `stage` is 0 (cca) or 1 (AL).
+feasible point (its least violating one while none is feasible) and its current step size
+(σ·rms of A's rows, relative to the box width) to `pycma_al` for the rest. The best feasible
+point over both stages is the result (the base class keeps it), so no infeasible result is
+reported; the AL's mean, and with it the incumbent the tables log, may leave the feasible
+region, as pycma_al's does. The table's `stage` is 0 (cca) or 1 (AL). The budget counts
+candidates; under COCO's call count (f and g) cca's share costs up to twice as many calls.
 """
 
 from __future__ import annotations
@@ -38,10 +40,11 @@ class CCAThenAL(Delegating):
         """CCA's current spread per coordinate, as a fraction of the box width (rms over coordinates)."""
         cca = self.inner
         spread = cca.sigma * np.sqrt(np.einsum("ij,ij->i", cca.A, cca.A))
+        # a collapsed A (σ → 0 on a stalled cca) must still give pycma a positive σ0
         return float(max(np.sqrt(np.mean((spread / self.width) ** 2)), 1e-12))
 
     def _switch(self) -> None:
-        x = self.inner.result.x if self.inner.result.x is not None else self.x0
+        x = self.inner.result.x  # cca has evaluated ≥ 1 candidate: its best or least violating
         sigma = self.handover_sigma()
         self.inner.close()
         self.inner = PycmaAugmentedLagrangian(self.n, x, sigma, (self.lower, self.upper),
