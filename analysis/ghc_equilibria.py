@@ -24,7 +24,6 @@ from types import SimpleNamespace
 
 import numpy as np
 import pandas as pd
-import pinocchio as pin
 from hydra import compose, initialize_config_module
 from scipy.optimize import minimize
 
@@ -50,13 +49,17 @@ def build(overrides):
     return exp.robot, hand, posture, clearance
 
 
-def rest_poses(robot, frame_id, goal, q_star, starts: int, rng) -> np.ndarray:
+def hand_kinematics(robot, hand, q) -> tuple[np.ndarray, np.ndarray]:
+    """The hand task's own point and Jacobian at rest at q (the compiled pass the controller uses)."""
+    robot.points.update(q, np.zeros_like(q))
+    return robot.points.position[hand.slot].copy(), hand.jacobian(robot, q).copy()
+
+
+def rest_poses(robot, hand, goal, q_star, starts: int, rng) -> np.ndarray:
     """Distinct local minima of ‖q − q*‖² subject to fk(q) = goal (rad, one row each)."""
-    model, data = robot.model, robot.data
 
     def fk(q):
-        pin.framesForwardKinematics(model, data, q)
-        return data.oMf[frame_id].translation - goal
+        return hand_kinematics(robot, hand, q)[0] - goal
 
     found = []
     for _ in range(starts):
@@ -68,11 +71,9 @@ def rest_poses(robot, frame_id, goal, q_star, starts: int, rng) -> np.ndarray:
     return np.array(sorted(found, key=lambda q: np.sum((q - q_star) ** 2))).reshape(-1, len(q_star))
 
 
-def null_space_residual(robot, frame_id, q, q_star) -> float:
+def null_space_residual(robot, hand, q, q_star) -> float:
     """‖N_hand (q* − q)‖: zero where the posture has nothing left to do in the hand's null space."""
-    pin.computeJointJacobians(robot.model, robot.data, q)
-    pin.framesForwardKinematics(robot.model, robot.data, q)
-    J = pin.getFrameJacobian(robot.model, robot.data, frame_id, pin.LOCAL_WORLD_ALIGNED)[:3]
+    J = hand_kinematics(robot, hand, q)[1]
     return float(np.linalg.norm((np.eye(len(q)) - np.linalg.pinv(J) @ J) @ (q_star - q)))
 
 
@@ -107,10 +108,10 @@ def main(argv=None) -> int:
     goals = np.vstack([hand.goal, hand.goal + sphere_points(args.goals, args.tolerance, rng)])
     rows = []
     for k, goal in enumerate(goals):
-        for q in rest_poses(robot, hand.frame_id, goal, posture.goal, args.starts, rng):
+        for q in rest_poses(robot, hand, goal, posture.goal, args.starts, rng):
             rows.append({"goal": k, "goal_offset_m": float(np.linalg.norm(goal - hand.goal)),
                          "cost_rad2": float(np.sum((q - posture.goal) ** 2)),
-                         "null_space_residual": null_space_residual(robot, hand.frame_id, q, posture.goal),
+                         "null_space_residual": null_space_residual(robot, hand, q, posture.goal),
                          **assess(robot, clearance, q), **{f"q{i + 1}_deg": v for i, v in enumerate(np.rad2deg(q))}})
     table = pd.DataFrame(rows)
     args.out.mkdir(parents=True, exist_ok=True)

@@ -229,10 +229,10 @@ def test_the_ghcs_rest_pose_at_the_goal_is_the_posture_in_the_hands_null_space_a
 
     overrides = ["experiment=lwr_table", "controller=ghc", "controller.torque_regularization=1e-6"]
     robot, hand, posture, clearance = eq.build(overrides)
-    poses = eq.rest_poses(robot, hand.frame_id, hand.goal, posture.goal, 60, np.random.default_rng(1))
+    poses = eq.rest_poses(robot, hand, hand.goal, posture.goal, 60, np.random.default_rng(1))
     nearest = poses[0]
     np.testing.assert_allclose(np.rad2deg(nearest), [0, 141.8, 0, -86.9, 0, 99.7, 0], atol=0.1)
-    assert eq.null_space_residual(robot, hand.frame_id, nearest, posture.goal) < 1e-6
+    assert eq.null_space_residual(robot, hand, nearest, posture.goal) < 1e-6
     assert eq.assess(robot, clearance, nearest)["max_violation_m"] == pytest.approx(0.0504, abs=2e-4)
     for q in poses:
         a = eq.assess(robot, clearance, q)
