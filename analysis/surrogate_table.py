@@ -7,20 +7,26 @@ Per experiment × method × budget, over seeds: the best feasible φ after `at` 
 end (median), the rollouts until the best feasible φ reaches the reference method's median final
 φ at its largest budget (median over the runs that got there, and their share), the share of
 infeasible rollouts, whether every best is feasible, and the seconds per rollout (simulation and
-the method's own). Writes surrogate_table.csv and .md.
+the method's own), and whether the bests do the job: the hand–goal distance at T of each best
+(median; the worst hand where there are two) and the share of runs whose best is feasible and
+ends within the experiment's tolerance (reach_table's: 2 cm, 3 cm for the iCub; blank where the
+fitness has no goal). Writes surrogate_table.csv and .md, and surrogate_curves.png: the best
+feasible φ against rollouts, median and interquartile band over seeds, one panel per experiment.
 """
 
 from __future__ import annotations
 
 import argparse
 import sys
+import warnings
 from pathlib import Path
 
 import numpy as np
 import pandas as pd
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))  # run as a script
-from common import finished_runs, markdown_section, quartiles, save_csv  # noqa: E402
+from common import finished_runs, markdown_section, quartiles, save_csv, save_figure  # noqa: E402
+from reach_table import default_tolerance, worst_final_error  # noqa: E402
 
 
 def load(root: Path, at: int) -> pd.DataFrame:
@@ -32,7 +38,8 @@ def load(root: Path, at: int) -> pd.DataFrame:
         rows.append({"experiment": ev["experiment"].iloc[0], "method": ev["method"].iloc[0], "budget": int(cfg["budget"]),
                      "seed": int(ev["seed"].iloc[0]), "curve": curve,
                      "phi_at": float(curve[min(at, len(curve)) - 1]), "phi_final": float(curve[-1]),
-                     "best_feasible": bool(best["feasible"]), "infeasible_frac": float(1 - ev["feasible"].mean()),
+                     "best_feasible": bool(best["feasible"]), "distance_m": worst_final_error(best),
+                     "infeasible_frac": float(1 - ev["feasible"].mean()),
                      "rollout_s": float(ev["wall_time_s"].mean()),
                      "method_s": float(ev["optimizer_time_s"].mean()) if "optimizer_time_s" in ev else np.nan})
     return pd.DataFrame(rows)
@@ -50,6 +57,9 @@ def summarize(runs: pd.DataFrame, reference: str, at: int) -> pd.DataFrame:
                    "rollouts_to_target_median": quartiles(reach)[1], "reached": float(np.isfinite(reach).mean()),
                    "infeasible_frac_median": quartiles(g["infeasible_frac"])[1],
                    "all_best_feasible": bool(g["best_feasible"].all()),
+                   "distance_median_m": quartiles(g["distance_m"])[1] if g["distance_m"].notna().any() else np.nan,
+                   "within_tolerance": (float((g["best_feasible"] & (g["distance_m"] <= default_tolerance(exp))).mean())
+                                        if g["distance_m"].notna().any() else np.nan),
                    "rollout_s": quartiles(g["rollout_s"])[1], "method_s": quartiles(g["method_s"])[1]}
             out.append(row)
     return pd.DataFrame(out)
@@ -60,14 +70,40 @@ def markdown(summary: pd.DataFrame, reference: str, at: int) -> str:
     for exp, g in summary.groupby("experiment"):
         header = ["method", "budget", "runs", f"best φ at {at}", "best φ at the end",
                   f"rollouts to {reference}'s median φ (runs reaching it)", "infeasible rollouts", "every best feasible",
-                  "s per rollout: simulation + method"]
+                  "best's distance at T, median", "feasible and within tolerance", "s per rollout: simulation + method"]
         rows = [[r["method"], str(r["budget"]), str(r["runs"]), f"{r['phi_at_median']:.4f}", f"{r['phi_final_median']:.4f}",
                  (f"{r['rollouts_to_target_median']:.0f} ({r['reached']:.0%})" if r["reached"] > 0 else "never (0%)"),
                  f"{r['infeasible_frac_median']:.0%}", "yes" if r["all_best_feasible"] else "no",
+                 "" if np.isnan(r["distance_median_m"]) else f"{r['distance_median_m']:.3f} m",
+                 "" if np.isnan(r["within_tolerance"]) else f"{r['within_tolerance']:.0%}",
                  f"{r['rollout_s']:.3f} + {r['method_s']:.3f}"] for _, r in g.iterrows()]
         title = f"{exp} ({reference}'s median final φ at its largest budget: {g['target_phi'].iloc[0]:.4f})"
         lines += markdown_section(title, header, rows)
     return "\n".join(lines) + "\nmedians over seeds"
+
+
+def curves_figure(runs: pd.DataFrame, path: Path) -> None:
+    """Best feasible φ against rollouts: per experiment, method and budget, the median and IQR over seeds."""
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    experiments = sorted(runs["experiment"].unique())
+    fig, axes = plt.subplots(1, len(experiments), figsize=(5.5 * len(experiments), 4), squeeze=False)
+    for ax, exp in zip(axes[0], experiments):
+        for (method, budget), g in runs[runs["experiment"] == exp].groupby(["method", "budget"]):
+            n = min(len(c) for c in g["curve"])
+            stack = np.vstack([c[:n] for c in g["curve"]])  # NaN until a run's first feasible rollout
+            with warnings.catch_warnings():  # all-NaN columns: no run feasible yet
+                warnings.simplefilter("ignore", RuntimeWarning)
+                lo, mid, hi = (np.nanpercentile(stack, q, axis=0) for q in (25, 50, 75))
+            x = np.arange(1, n + 1)
+            line, = ax.plot(x, mid, label=f"{method}, budget {budget} ({len(g)} runs)")
+            ax.fill_between(x, lo, hi, color=line.get_color(), alpha=0.2)
+        ax.set(title=exp, xlabel="rollouts", ylabel="best feasible φ")
+        ax.legend(fontsize=8)
+    fig.tight_layout()
+    save_figure(fig, path)
 
 
 def main(argv=None) -> int:
@@ -86,6 +122,7 @@ def main(argv=None) -> int:
     summary = summarize(runs, args.reference, args.at)
     text = markdown(summary, args.reference, args.at)
     save_csv(summary, out / "surrogate_table.csv", text)
+    curves_figure(runs, out / "surrogate_curves.png")
     print(text)
     return 0
 

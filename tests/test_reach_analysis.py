@@ -138,3 +138,29 @@ def test_reach_figs_are_written(runs, tmp_path):
         for fig in ("fig_4_2", "fig_4_3"):
             assert (tmp_path / f"{exp}_{fig}.png").stat().st_size > 10_000
     assert not list(tmp_path.glob("*.tmp")) and not list(tmp_path.glob("tmp*"))
+
+
+def test_surrogate_table_numbers_and_curves(tmp_path):
+    """cca's median final φ (−0.3, −0.2 → −0.25) is the target; cca_gp reaches it at rollout 3 in one
+    of two seeds; the bests' distances at T and the share feasible within 2 cm are the runs' own."""
+    root = tmp_path / "runs"
+    write_run(root, "cca_1", experiment="jaco_wall", fitness=-0.3, feasible=True, final_errors=[0.01], seed=1,
+              best_so_far=[np.nan, -0.8, -0.5, -0.3])
+    write_run(root, "cca_2", experiment="jaco_wall", fitness=-0.2, feasible=True, final_errors=[0.05], seed=2,
+              best_so_far=[np.nan, -0.6, -0.4, -0.2])
+    write_run(root, "gp_1", experiment="jaco_wall", method="cca_gp", fitness=-0.24, feasible=True,
+              final_errors=[0.001], seed=1, best_so_far=[np.nan, -0.5, -0.24, -0.24])
+    write_run(root, "gp_2", experiment="jaco_wall", method="cca_gp", fitness=-0.9, feasible=True,
+              final_errors=[0.3], seed=2, best_so_far=[np.nan, -0.9, -0.9, -0.9])
+    res = subprocess.run([sys.executable, str(ROOT / "analysis" / "surrogate_table.py"), str(root), "--at", "2",
+                          "--out", str(tmp_path)], capture_output=True, text=True, timeout=120)
+    assert res.returncode == 0, res.stderr
+    s = pd.read_csv(tmp_path / "surrogate_table.csv").set_index("method")
+    assert s["target_phi"].tolist() == pytest.approx([-0.25, -0.25])
+    assert s.loc["cca", "phi_at_median"] == pytest.approx(-0.7) and s.loc["cca", "phi_final_median"] == pytest.approx(-0.25)
+    assert s.loc["cca", "rollouts_to_target_median"] == pytest.approx(4) and s.loc["cca", "reached"] == pytest.approx(0.5)
+    assert s.loc["cca_gp", "rollouts_to_target_median"] == pytest.approx(3) and s.loc["cca_gp", "reached"] == 0.5
+    assert s.loc["cca", "distance_median_m"] == pytest.approx(0.03) and s.loc["cca", "within_tolerance"] == 0.5
+    assert s.loc["cca_gp", "distance_median_m"] == pytest.approx(0.1505) and s.loc["cca_gp", "within_tolerance"] == 0.5
+    assert "| cca_gp | 4 | 2 | -0.7000 | -0.5700 | 3 (50%) | 0% | yes | 0.150 m | 50% |" in res.stdout
+    assert (tmp_path / "surrogate_curves.png").stat().st_size > 10_000
