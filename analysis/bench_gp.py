@@ -6,7 +6,8 @@
 Each method is told `points` uniform random points of a sphere with `constraints` linear
 constraints (some violated), then timed over the next `evals` asks + tells: the ML-II refit
 every `refit_every` points included. Prints one JSON line per method (median and maximum
-seconds per evaluation, and the refit share), and the machine.
+seconds per evaluation, and the refit share), and the machine; optuna_gp only where the bo
+extra is installed.
 """
 
 from __future__ import annotations
@@ -21,7 +22,24 @@ import time
 import numpy as np
 from threadpoolctl import threadpool_limits
 
-from wbopt.optim import BOCMA, ConstrainedBO, SurrogateScreenedCCA
+from wbopt.optim import BOCMA, ConstrainedBO, OptunaGP, SurrogateScreenedCCA
+
+
+def add_history(opt, X, f, G) -> None:
+    """The warm-up history, as if the method had asked it: into wbopt's GP models, or as
+    completed Optuna trials with their constraint values (optuna_gp)."""
+    if isinstance(opt, OptunaGP):
+        import optuna
+
+        for x, c, g in zip(X, f, G):
+            trial = optuna.trial.create_trial(params=dict(zip(opt.names, x.tolist())), distributions=opt.space,
+                                              value=float(c))
+            for j, value in enumerate(g):
+                trial.set_constraint(f"g{j:03d}", float(value))
+            opt.study.add_trial(trial)
+    else:
+        opt.surrogate.add(X, f, G)
+    opt.evaluations += len(X)
 
 
 def problem(X, W):
@@ -36,10 +54,7 @@ def seconds_per_evaluation(cls, n: int, points: int, evals: int, m: int, seed: i
     X = rng.uniform(lo, hi, (points, n))
     X[0] = opt.ask()[0]  # the method's first point (its start)
     opt.tell(X[:1], *problem(X[:1], W))
-    for x in X[1:]:  # the warm-up history, told as if the method had asked it
-        f, g = problem(x[None], W)
-        opt.surrogate.add(x[None], f, g)
-        opt.evaluations += 1
+    add_history(opt, X[1:], *problem(X[1:], W))
     times = []
     for _ in range(evals):
         t0 = time.perf_counter()
@@ -63,7 +78,11 @@ def main() -> None:
     threadpool_limits(1)  # as the runner does
     for name, cls, kw in [("cbo (an ECI step every evaluation)", ConstrainedBO, {"initial_points": 1}),
                           ("bocma (its particle, local and global steps from there)", BOCMA, {"initial_points": 1}),
-                          ("cca_gp (screening, an ECI step every 10)", SurrogateScreenedCCA, {})]:
+                          ("cca_gp (screening, an ECI step every 10)", SurrogateScreenedCCA, {}),
+                          ("optuna_gp (Optuna's GPSampler, the bo extra)", OptunaGP, {"startup": 1})]:
+        if cls.missing():
+            print(json.dumps({"method": name, "skipped": cls.missing()}))
+            continue
         t = seconds_per_evaluation(cls, args.n, args.points, args.evals, args.constraints, 1, **kw)
         print(json.dumps({"method": name, "n": args.n, "points": args.points, "evals": args.evals,
                           "median_s": round(statistics.median(t), 4), "max_s": round(max(t), 4),

@@ -36,3 +36,16 @@ def random_state(robot, rng):
     q = rng.uniform(np.maximum(robot.lower, -np.pi), np.minimum(robot.upper, np.pi))
     v = rng.normal(scale=0.5, size=robot.nv)
     return q, v
+
+
+def pytest_collection_modifyitems(config, items):
+    """A test parametrized with a registered optimizer whose optional extra is not installed
+    (its class's missing() says why, e.g. optuna_gp without `wbopt[bo]`) is skipped with that reason."""
+    from wbopt.optim import REGISTRY
+
+    missing = {name: entry.cls.missing() for name, entry in REGISTRY.items() if entry.cls.missing()}
+    for item in items:
+        spec = getattr(item, "callspec", None)
+        for value in (spec.params.values() if spec else ()):
+            if isinstance(value, str) and value in missing:
+                item.add_marker(pytest.mark.skip(reason=f"{value} {missing[value]}"))

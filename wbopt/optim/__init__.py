@@ -11,6 +11,7 @@ from wbopt.optim.cmaes_death import CMAESDeathPenalty
 from wbopt.optim.cmaes_penalty import CMAESAdaptivePenalty, CMAESVanillaPenalty
 from wbopt.optim.cobyqa import COBYQABaseline
 from wbopt.optim.oneplusone import OnePlusOneCMA
+from wbopt.optim.optuna_gp import OptunaGP
 from wbopt.optim.pycma_al import PycmaAugmentedLagrangian
 from wbopt.optim.restarts import Restarts
 from wbopt.optim.slsqp import SLSQPBaseline
@@ -41,8 +42,10 @@ REGISTRY.register("cca_al", CCAThenAL, halfspace_tolerance=1e-6)
 REGISTRY.register("cbo", ConstrainedBO, halfspace_tolerance=0.03, model_based=True)
 REGISTRY.register("bocma", BOCMA, halfspace_tolerance=1.0, model_based=True)
 REGISTRY.register("cca_gp", SurrogateScreenedCCA, halfspace_tolerance=1.5, model_based=True)
+# Optional (the bo extra): skipped by the tests where it is not installed (OptunaGP.missing()).
+REGISTRY.register("optuna_gp", OptunaGP, halfspace_tolerance=0.03, model_based=True)
 REGISTRY.register("handtuned", SingleEvaluation, baseline=True, deterministic=True)
 
 __all__ = ["REGISTRY", "BOCMA", "BootstrapCCA", "CCAThenAL", "COBYQABaseline", "ConstrainedBO", "Stage", "Stages", "OptimizerEntry", "OptimizerRegistry", "CMAESAdaptivePenalty", "CMAESDeathPenalty", "CMAESVanillaPenalty", "MinimizeResult",
-           "OnePlusOneCCA", "OnePlusOneCMA", "OptimResult", "Optimizer", "PycmaAugmentedLagrangian",
+           "OnePlusOneCCA", "OnePlusOneCMA", "OptimResult", "OptunaGP", "Optimizer", "PycmaAugmentedLagrangian",
            "Restarts", "SLSQPBaseline", "SingleEvaluation", "SurrogateScreenedCCA", "derive_seed", "minimize"]

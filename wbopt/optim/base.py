@@ -62,6 +62,11 @@ class Optimizer(ABC):
         self._best_x, self._best_cost, self._best_g = None, np.inf, None
         self._least = (np.inf, None, np.inf, None)  # (max violation, x, cost, g) while none is feasible
 
+    @classmethod
+    def missing(cls) -> str | None:
+        """Why the method cannot run in this install (an optional extra it needs), or None."""
+        return None
+
     @abstractmethod
     def ask(self) -> np.ndarray:
         """Candidates to evaluate next, shape (k, n)."""
