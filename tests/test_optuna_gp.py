@@ -24,6 +24,11 @@ def test_without_the_extra_the_config_is_refused_in_one_line_before_any_rollout(
     res = subprocess.run([sys.executable, "-m", "wbopt.run.app", "experiment=jaco_wall", "optimizer=optuna_gp",
                           f"hydra.run.dir={tmp_path / 'run'}"], capture_output=True, text=True, timeout=120)
     assert res.returncode == 2 and res.stderr.strip() == f"wbopt: error: {MESSAGE}" and not (tmp_path / "run").exists()
+    res = subprocess.run([sys.executable, "-m", "wbopt.run.coco", "--methods", "cca,optuna_gp", "--out", str(tmp_path)],
+                         capture_output=True, text=True, timeout=120)
+    assert res.returncode == 2 and res.stderr.strip() == ("wbopt.run.coco: error: --methods='optuna_gp': needs the bo "
+                                                          "extra: pip install 'wbopt[bo]' (optuna >= 5 with torch)")
+    assert not (tmp_path / "exdata").exists()  # refused before cca ran
 
 
 def ask_tell(opt, problem, k, corrupt=()):

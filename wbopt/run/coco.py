@@ -84,6 +84,10 @@ def main(argv=None) -> int:
         print(f"wbopt.run.coco: error: --methods={unknown[0]!r}: expected some of "
               f"{sorted(REGISTRY.methods())}", file=sys.stderr)
         return 2
+    for m in methods:
+        if REGISTRY[m].cls.missing():  # an optional extra that is not installed
+            print(f"wbopt.run.coco: error: --methods={m!r}: {REGISTRY[m].cls.missing()}", file=sys.stderr)
+            return 2
     args.out.mkdir(parents=True, exist_ok=True)
     for method in methods:
         print(run_method(method, args.dimensions, args.instances, args.functions, args.budget_multiplier,
