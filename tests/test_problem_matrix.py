@@ -31,7 +31,7 @@ for problem, cca_al in [("tr2", 1e-9), ("g06", 1e-9), ("hb", 1e-9), ("schwefel24
 for problem, cobyqa, cbo, bocma, cca_gp in [("tr2", 1e-6, 1e-3, 1e-4, 1e-4), ("g06", 1e-6, 2e-2, 5e-2, 1e-3),
                                             ("hb", 1e-6, 1e-4, 3e-4, 1e-5), ("schwefel240", 1e-9, 1e-9, 1e-9, 1e-9)]:
     TOL[problem].update(cobyqa=cobyqa, cbo=cbo, bocma=bocma, cca_gp=cca_gp)
-# optuna_gp (the bo extra; skipped without it), measured at seed 1 with one BLAS thread: tr2 2.1e-4, g06 1.8e-2,
+# optuna_gp (the bo extra; skipped without it; startup 10), measured at seed 1 with one BLAS thread: tr2 2.1e-4, g06 1.8e-2,
 # hb 7.6e-7, schwefel240 2.6e-5
 for problem, optuna_gp in [("tr2", 1e-3), ("g06", 5e-2), ("hb", 1e-5), ("schwefel240", 1e-4)]:
     TOL[problem]["optuna_gp"] = optuna_gp

@@ -4,11 +4,12 @@
 GPSampler fits a Matérn 5/2 ARD GP to the cost and one to each constraint (MAP hyperparameters)
 and maximizes log EI + Σ log P(g_j ≤ 0) (Gardner et al.'s ECI with independent constraints).
 Its first `startup` trials are the Sobol design cbo and bocma start from at the same seed
-(`cbo.initial_design`; the first point x0 when `use_x0`), enqueued as fixed trials. Each ask is one trial; the constraint values are set on it
-(`Trial.set_constraint`, as g000, g001, ...) before it is told. Optuna's GP needs finite values: a cost or constraint value that is not
-finite (a crashed rollout) is told as the largest finite one seen so far (1 before any), so the
-sampler learns the point is bad without a huge value wrecking its standardization; wbopt's own
-record of the evaluation keeps the true values.
+(`cbo.initial_design`; the first point x0 when `use_x0`), enqueued as fixed trials: 10 from
+Python (Optuna's own default), 5 from the YAML (cbo's). Each ask is one trial; the constraint
+values are set on it (`Trial.set_constraint`, as g000, g001, ...) before it is told. Optuna's GP
+needs finite values: a cost or constraint value that is not finite (a crashed rollout) is told
+as the largest finite one seen so far (1 before any), so the sampler learns the point is bad
+without a huge value wrecking its standardization; wbopt's own record keeps the true values.
 """
 
 from __future__ import annotations
