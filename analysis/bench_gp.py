@@ -29,14 +29,8 @@ def add_history(opt, X, f, G) -> None:
     """The warm-up history, as if the method had asked it: into wbopt's GP models, or as
     completed Optuna trials with their constraint values (optuna_gp)."""
     if isinstance(opt, OptunaGP):
-        import optuna
-
         for x, c, g in zip(X, f, G):
-            trial = optuna.trial.create_trial(params=dict(zip(opt.names, x.tolist())), distributions=opt.space,
-                                              value=float(c))
-            for j, value in enumerate(g):
-                trial.set_constraint(f"g{j:03d}", float(value))
-            opt.study.add_trial(trial)
+            opt.add_trial(x, c, g)
     else:
         opt.surrogate.add(X, f, G)
     opt.evaluations += len(X)

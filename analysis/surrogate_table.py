@@ -57,7 +57,7 @@ def summarize(runs: pd.DataFrame, reference: str, at: int) -> pd.DataFrame:
                    "rollouts_to_target_median": quartiles(reach)[1], "reached": float(np.isfinite(reach).mean()),
                    "infeasible_frac_median": quartiles(g["infeasible_frac"])[1],
                    "all_best_feasible": bool(g["best_feasible"].all()),
-                   "distance_median_m": quartiles(g["distance_m"])[1] if g["distance_m"].notna().any() else np.nan,
+                   "distance_median_m": quartiles(g["distance_m"])[1],  # NaN where the fitness has no goal
                    "within_tolerance": (float((g["best_feasible"] & (g["distance_m"] <= default_tolerance(exp))).mean())
                                         if g["distance_m"].notna().any() else np.nan),
                    "rollout_s": quartiles(g["rollout_s"])[1], "method_s": quartiles(g["method_s"])[1]}

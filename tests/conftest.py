@@ -43,7 +43,7 @@ def pytest_collection_modifyitems(config, items):
     (its class's missing() says why, e.g. optuna_gp without `wbopt[bo]`) is skipped with that reason."""
     from wbopt.optim import REGISTRY
 
-    missing = {name: entry.cls.missing() for name, entry in REGISTRY.items() if entry.cls.missing()}
+    missing = {name: why for name, entry in REGISTRY.items() if (why := entry.cls.missing())}
     for item in items:
         spec = getattr(item, "callspec", None)
         for value in (spec.params.values() if spec else ()):

@@ -68,30 +68,46 @@ class OptunaGP(Optimizer):
         self._largest_cost, self._largest_g = None, None
 
     def ask(self) -> np.ndarray:
-        with warnings.catch_warnings():
-            warnings.simplefilter("ignore")  # experimental-feature and fixed-parameter notices
-            self._trial = self.study.ask(self.space)
+        self._trial = self.study.ask(self.space)
         return np.array([[self._trial.params[k] for k in self.names]])
 
     def _finite(self, cost: float, g: np.ndarray) -> tuple[float, np.ndarray]:
         """The values as told to Optuna: a non-finite one becomes the largest finite one seen so far."""
-        if np.isfinite(cost):
-            self._largest_cost = cost if self._largest_cost is None else max(self._largest_cost, cost)
-        ok = np.isfinite(g)
-        largest = np.where(ok, g, -np.inf) if self._largest_g is None else np.where(ok, np.maximum(self._largest_g, g),
-                                                                                 self._largest_g)
-        self._largest_g = largest
-        fill_g = np.where(np.isfinite(largest), largest, 1.0)
-        told_cost = cost if np.isfinite(cost) else (1.0 if self._largest_cost is None else self._largest_cost)
-        return float(told_cost), np.where(ok, g, fill_g)
+        self._largest_cost = _running_max(self._largest_cost, np.array([cost]))
+        self._largest_g = _running_max(self._largest_g, g)
+        return float(_fill(np.array([cost]), self._largest_cost)[0]), _fill(g, self._largest_g)
+
+    def add_trial(self, x, cost: float, g) -> None:
+        """A completed trial at x with its (finite) cost and constraint values, as if it had been asked
+        (a warm start; analysis/bench_gp.py)."""
+        import optuna
+
+        trial = optuna.trial.create_trial(params=dict(zip(self.names, np.asarray(x, float).tolist())),
+                                          distributions=self.space, value=float(cost))
+        _set_constraints(trial, g)
+        self.study.add_trial(trial)
 
     def _tell(self, X, costs, G) -> None:
         if self._trial is None:
             return
         cost, g = self._finite(float(costs[0]), np.asarray(G[0], float))
-        for j, value in enumerate(g):
-            self._trial.set_constraint(f"g{j:03d}", float(value))
-        with warnings.catch_warnings():
-            warnings.simplefilter("ignore")
-            self.study.tell(self._trial, cost)
+        _set_constraints(self._trial, g)
+        self.study.tell(self._trial, cost)
         self._trial = None
+
+
+def _set_constraints(trial, g) -> None:
+    """g_j ≤ 0 as Optuna's constraint g000, g001, ... (zero-padded: their order is the index order)."""
+    for j, value in enumerate(g):
+        trial.set_constraint(f"g{j:03d}", float(value))
+
+
+def _running_max(largest, values: np.ndarray) -> np.ndarray:
+    """Elementwise largest finite value so far (−inf where none was finite yet)."""
+    finite = np.where(np.isfinite(values), values, -np.inf)
+    return finite if largest is None else np.maximum(largest, finite)
+
+
+def _fill(values: np.ndarray, largest: np.ndarray) -> np.ndarray:
+    """values with each non-finite one replaced by the largest finite one seen (1 before any)."""
+    return np.where(np.isfinite(values), values, np.where(np.isfinite(largest), largest, 1.0))

@@ -85,8 +85,8 @@ def main(argv=None) -> int:
               f"{sorted(REGISTRY.methods())}", file=sys.stderr)
         return 2
     for m in methods:
-        if REGISTRY[m].cls.missing():  # an optional extra that is not installed
-            print(f"wbopt.run.coco: error: --methods={m!r}: {REGISTRY[m].cls.missing()}", file=sys.stderr)
+        if why := REGISTRY[m].cls.missing():  # an optional extra that is not installed
+            print(f"wbopt.run.coco: error: --methods={m!r}: {why}", file=sys.stderr)
             return 2
     args.out.mkdir(parents=True, exist_ok=True)
     for method in methods:
