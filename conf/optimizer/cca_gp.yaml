@@ -9,7 +9,9 @@ make:
   sigma0: 0.1          # exploration rate: fraction of the box width
   screen_below: 0.05   # a candidate with predicted P(feasible) below this is not rolled out
   max_screened: 20     # candidates screened out per evaluation at most (then one is rolled out anyway)
+  when_all_screened: last   # which one then: the last drawn, or most_feasible (highest predicted P(feasible))
   eci_every: 10        # every 10th evaluation: the ECI maximizer in the parent's rotated box (0: never)
+  screen_eci: false    # true: that maximizer is held to screen_below too (else a screened CCA step)
   box_scale: 1.0       # k_u of that box (Eq. 3.82)
   local_points: 10     # the local GP uses at least this many nearest points (Eq. 3.86)
   warmup: 10           # evaluations before the models are used
