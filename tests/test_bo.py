@@ -257,3 +257,66 @@ def test_cca_gp_spends_fewer_infeasible_rollouts_than_cca_and_its_incumbent_stay
     assert screened.screened > 0 and screened.eci_steps > 0
     assert out["SurrogateScreenedCCA"][0] < out["OnePlusOneCCA"][0] / 2  # measured: 12 against 47
     assert out["SurrogateScreenedCCA"][1] < 1e-5 < out["OnePlusOneCCA"][1]  # measured: 2.0e-7 against 2.7e-2
+
+
+class _OneConstraintModel:
+    """A stand-in surrogate: g(y) ~ N(y₀ + 1, 0.5²), so P(g ≤ 0) ≤ ½ in the box [−1, 1]²; records the points asked."""
+
+    columns = np.array([0])
+    G = np.zeros((1, 1))
+    asked: list
+
+    def predict(self, Y, near=None):
+        Y = np.atleast_2d(Y)
+        self.asked.extend(Y.copy())
+        mu_g = (Y[:, 0] + 1.0)[:, None]
+        return np.zeros(len(Y)), np.ones(len(Y)), mu_g, np.full_like(mu_g, 0.5)
+
+
+def test_cca_gp_rolls_out_the_most_probably_feasible_draw_when_all_are_screened_out():
+    from wbopt.optim import SurrogateScreenedCCA
+
+    for rule in ("last", "most_feasible"):
+        opt = SurrogateScreenedCCA(2, np.zeros(2), 0.3, (-np.ones(2), np.ones(2)), 3, 50, screen_below=0.9999,
+                                   max_screened=6, when_all_screened=rule)
+        opt.tell(opt.ask(), [0.0], [[-1.0]])  # the start, feasible
+        model = opt.surrogate = _OneConstraintModel()
+        model.asked = []
+        y = opt._screened_step()[0]
+        drawn = np.array(model.asked)
+        assert len(drawn) == 6 and opt.screened == 6  # every draw is below the screen
+        expected = drawn[np.argmin(drawn[:, 0])] if rule == "most_feasible" else drawn[-1]
+        np.testing.assert_array_equal(y, expected)
+        np.testing.assert_allclose(opt.x + opt.sigma * opt.A @ opt._z, y, atol=1e-12)  # CCA is told y's own z
+
+
+def test_cca_gp_rejects_an_unknown_rule_for_all_screened():
+    from wbopt.optim import SurrogateScreenedCCA
+
+    with pytest.raises(ConfigError, match=r"^optimizer.make.when_all_screened='first': expected one of \['last', 'most_feasible'\]$"):
+        SurrogateScreenedCCA(2, np.zeros(2), 0.3, (-np.ones(2), np.ones(2)), 3, 50, when_all_screened="first")
+
+
+def test_cca_gp_with_a_held_eci_step_rolls_out_nothing_the_models_call_unlikely_feasible():
+    """hb from its feasible start, screen_below 0.5: every rollout after the warm-up had a predicted
+    P(feasible) ≥ 0.5 when asked, except where all max_screened draws were screened out."""
+    from wbopt.optim import SurrogateScreenedCCA
+
+    p = PROBLEMS["hb"]
+    opt = SurrogateScreenedCCA(p.dimension, p.x0, 0.1, (p.lower, p.upper), 1, 100, screen_below=0.5, screen_eci=True,
+                               when_all_screened="most_feasible")
+    below, capped, infeasible = 0, 0, 0
+    while not opt.stop():
+        screened_before = opt.screened
+        X = opt.ask()
+        modelled = opt.evaluations >= opt.warmup and opt.parent_feasible and opt.surrogate.columns.size
+        if modelled and opt._log_pf(X[0]) < np.log(0.5):
+            below += 1
+            capped += opt.screened - screened_before == opt.max_screened
+        f, g = p(X[0])
+        infeasible += bool(g.max() > 0)
+        opt.tell(X, [f], [g])
+        assert opt.incumbent[2]
+    assert below == capped  # a rollout below the screen only where every draw was screened out
+    assert opt.eci_steps > 0 and infeasible <= 8  # measured: 6 (the default settings: 12)
+    assert (opt.result.cost - p.f_star) / abs(p.f_star) < 1e-4  # measured: 6.6e-5

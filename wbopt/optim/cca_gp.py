@@ -76,7 +76,7 @@ class SurrogateScreenedCCA(OnePlusOneCCA):
 
     def _screened_step(self) -> np.ndarray:
         s = self.surrogate
-        most = (-np.inf, None, None)  # (P(feasible), candidate, its z) of the most probably feasible
+        most = (-np.inf, None)  # (P(feasible), candidate) of the most probably feasible draw
         for _ in range(self.max_screened):
             y = super().ask()
             if s.columns.size == 0:
@@ -86,7 +86,7 @@ class SurrogateScreenedCCA(OnePlusOneCCA):
             if np.prod(p) >= self.screen_below:
                 return y
             if np.prod(p) > most[0]:
-                most = (np.prod(p), y, self._z.copy())
+                most = (np.prod(p), y)
             g = np.zeros(s.G.shape[1])
             g[s.columns] = mu_g[0]
             violated = np.zeros(g.size, dtype=bool)
@@ -94,8 +94,9 @@ class SurrogateScreenedCCA(OnePlusOneCCA):
             self._infeasible(g, violated)  # CCA learns from the prediction, no rollout spent
             self.screened += 1
         if self.when_all_screened == "most_feasible":
-            self._z = most[2]  # CCA is told the rollout as that candidate's sample
-            return most[1]
+            y = most[1]
+        # the screened draws' updates changed A since y was drawn: CCA is told y in its current frame
+        self._z = np.linalg.solve(self.A, (y[0] - self.x) / self.sigma)
         return y
 
     def _local_eci(self) -> np.ndarray:
