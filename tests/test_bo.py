@@ -49,6 +49,44 @@ def test_gp_predictions_and_likelihood_equal_scikit_learn():
     assert gp.log_marginal_likelihood() == pytest.approx(reference.log_marginal_likelihood_value_, abs=1e-8)
 
 
+def test_gp_with_a_fixed_prior_mean_equals_scikit_learn_on_the_scaled_outputs_and_reverts_to_it():
+    """fixed_mean = 0.5: sklearn's zero-mean GP on (y − 0.5)/s, s the rms of y − 0.5 (normalize_y off)."""
+    X, y, rng = data()
+    gp = GaussianProcess([-2.0] * 3, [3.0] * 3, fixed_mean=0.5)
+    gp.theta = np.log([0.4, 0.7, 1.3, 1.7, 1e-4])
+    gp.fit(X, y[:, None], optimize=False)
+    s = np.sqrt(np.mean((y - 0.5) ** 2))
+    reference = sklearn_gp.GaussianProcessRegressor(
+        kernels.ConstantKernel(1.7) * kernels.Matern([0.4, 0.7, 1.3], nu=2.5), alpha=1e-4, optimizer=None,
+        normalize_y=False).fit((X + 2) / 5, (y - 0.5) / s)
+    Xq = rng.uniform(-2, 3, (9, 3))
+    mu, sd = gp.predict(Xq)
+    mu_ref, sd_ref = reference.predict((Xq + 2) / 5, return_std=True)
+    np.testing.assert_allclose(mu[:, 0], mu_ref * s + 0.5, atol=1e-10)
+    np.testing.assert_allclose(sd[:, 0], sd_ref * s, atol=1e-10)
+    far = np.full((1, 3), 300.0)  # hundreds of length scales away: the prior
+    assert gp.predict(far)[0][0, 0] == pytest.approx(0.5, abs=1e-9)
+    assert GaussianProcess([-2.0] * 3, [3.0] * 3).fit(X, y[:, None], optimize=False).predict(far)[0][0, 0] == \
+        pytest.approx(y.mean(), abs=1e-9)  # the default: the data's mean
+
+
+def test_a_boundary_constraint_mean_reads_unexplored_points_as_even_odds():
+    from wbopt.optim.surrogate import Surrogate
+
+    X = np.random.default_rng(0).uniform(0, 0.2, (12, 2))
+    G = np.column_stack([X[:, 0] - 0.15, -np.ones(12)])  # column 0 violated at some points
+    for mean, expected in (("data", np.mean(G[:, 0])), ("boundary", 0.0)):
+        s = Surrogate([0.0, 0.0], [10.0, 10.0], constraint_mean=mean)
+        s.add(X, np.zeros(12), G)
+        s.update()
+        s.g_model.theta = np.log([0.05, 0.05, 1.0, 1e-4])  # short length scales: (9.9, 9.9) is far from all
+        s.g_model.fit(s.X, s.G[:, s.columns], optimize=False)
+        for near in (None, np.arange(12)):  # the global model and a local one with its hyperparameters
+            assert s.predict(np.array([[9.9, 9.9]]), near)[2][0, 0] == pytest.approx(expected, abs=1e-9)
+    with pytest.raises(ConfigError, match=r"^optimizer.make.constraint_mean='zero': expected one of \['data', 'boundary'\]$"):
+        Surrogate([0.0], [1.0], constraint_mean="zero")
+
+
 def test_gp_likelihood_gradient_equals_finite_differences_and_the_fit_raises_it():
     X, y, _ = data()
     Y = np.column_stack([y, np.cos(X[:, 1])])  # two columns, one shared kernel

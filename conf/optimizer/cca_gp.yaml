@@ -17,4 +17,5 @@ make:
   warmup: 10           # evaluations before the models are used
   refit_every: 10      # ML-II refit of the GP hyperparameters every 10 new points
   max_points: 300      # above, the models use the 300 points nearest to the incumbent
+  constraint_mean: data  # the constraint GPs' prior mean: data (their mean over the points) or boundary (g = 0)
   n_sobol: 256

@@ -33,7 +33,7 @@ class SurrogateScreenedCCA(OnePlusOneCCA):
     def __init__(self, dimension, x0, sigma0: float, bounds, seed, budget, screen_below: float = 0.05,
                  max_screened: int = 20, eci_every: int = 10, box_scale: float = 1.0, local_points: int = 10,
                  warmup: int = 10, refit_every: int = 10, max_points: int = 300, n_sobol: int = 256,
-                 screen_eci: bool = False, when_all_screened: str = "last"):
+                 screen_eci: bool = False, when_all_screened: str = "last", constraint_mean: str = "data"):
         super().__init__(dimension, x0, sigma0, bounds, seed, budget)
         check_box(self, "optimizer.bounds")
         if not 0 <= screen_below < 1:
@@ -45,7 +45,7 @@ class SurrogateScreenedCCA(OnePlusOneCCA):
         self.screen_below, self.max_screened, self.eci_every = float(screen_below), int(max_screened), int(eci_every)
         self.k_u = float(box_scale)
         self.local_points, self.warmup, self.n_sobol = int(local_points), int(warmup), int(n_sobol)
-        self.surrogate = Surrogate(self.lower, self.upper, refit_every, max_points)
+        self.surrogate = Surrogate(self.lower, self.upper, refit_every, max_points, constraint_mean)
         self.screened = 0      # candidates rejected on the models' word, without a rollout
         self.eci_steps = 0     # evaluations proposed by the local ECI step
         self._stale = True

@@ -5,7 +5,9 @@ column, so one Cholesky factor of K serves the objective or all the constraints 
 its hyperparameters are fitted by type-II maximum likelihood (the log marginal likelihood
 summed over the columns, with its analytic gradient, L-BFGS-B in log space, warm-started
 from the previous fit). Inputs are scaled to the unit box, each output column to zero mean
-and unit variance; non-finite outputs (failed rollouts) are replaced by the column's largest
+and unit variance — or, with a `fixed_mean`, to that prior mean and unit mean square about
+it (a constraint model with prior mean 0 predicts the boundary, P(g ≤ 0) → ½, far from its
+data, where the data's mean would predict the data's feasibility); non-finite outputs (failed rollouts) are replaced by the column's largest
 finite value, so they read as "bad" without breaking the fit.
 """
 
@@ -41,9 +43,12 @@ def finite_columns(Y: np.ndarray) -> np.ndarray:
 
 
 class GaussianProcess:
-    """Zero-mean GP on standardized outputs; `fit` then `predict` (means and standard deviations)."""
+    """Zero-mean GP on standardized outputs; `fit` then `predict` (means and standard deviations).
 
-    def __init__(self, lower, upper, noise: float = 1e-6):
+    `fixed_mean`: the prior mean in the outputs' units (None: each column's data mean)."""
+
+    def __init__(self, lower, upper, noise: float = 1e-6, fixed_mean: float | None = None):
+        self.fixed_mean = fixed_mean
         self.lower, self.upper = np.asarray(lower, float), np.asarray(upper, float)
         self.width = self.upper - self.lower
         n = self.lower.size
@@ -96,7 +101,11 @@ class GaussianProcess:
         """Condition on (X (k, n), Y (k, p)); `optimize`: refit the hyperparameters by ML-II."""
         self.X = np.atleast_2d(np.asarray(X, float))
         Y = finite_columns(np.asarray(Y, float).reshape(len(self.X), -1))
-        self.mean, self.scale = Y.mean(axis=0), Y.std(axis=0)
+        if self.fixed_mean is None:
+            self.mean, self.scale = Y.mean(axis=0), Y.std(axis=0)
+        else:
+            self.mean = np.full(Y.shape[1], float(self.fixed_mean))
+            self.scale = np.sqrt(np.mean((Y - self.mean) ** 2, axis=0))
         self.scale[self.scale <= 1e-12] = 1.0
         self.U, self.Ys = self.unit(self.X), (Y - self.mean) / self.scale
         self._sq = (self.U[:, None, :] - self.U[None, :, :]) ** 2  # squared differences, for the likelihood

@@ -5,25 +5,32 @@ that were ever violated: a constraint never seen above 0 contributes P(g ≤ 0) 
 only dominate the shared kernel's fit (the robot problems have 30–80 mostly inactive ones).
 Hyperparameters are refitted every `refit_every` new points and kept in between; above
 `max_points` the models use the `max_points` points nearest to the incumbent, so one model
-update stays cheap however long the run.
+update stays cheap however long the run. `constraint_mean`: "data" (each constraint's mean
+over the points, the default) or "boundary" (prior mean 0: an unexplored candidate reads as
+P(g_j ≤ 0) ≈ ½, not as feasible as the points seen so far — the cautious reading for a screen).
 """
 
 from __future__ import annotations
 
 import numpy as np
 
+from wbopt.errors import ConfigError
 from wbopt.optim.gp import GaussianProcess
+
+CONSTRAINT_MEANS = ("data", "boundary")
 
 
 class Surrogate:
-    def __init__(self, lower, upper, refit_every: int = 10, max_points: int = 300):
+    def __init__(self, lower, upper, refit_every: int = 10, max_points: int = 300, constraint_mean: str = "data"):
+        if constraint_mean not in CONSTRAINT_MEANS:
+            raise ConfigError("optimizer.make.constraint_mean", constraint_mean, f"expected one of {list(CONSTRAINT_MEANS)}")
         self.lower, self.upper = np.asarray(lower, float), np.asarray(upper, float)
         self.refit_every, self.max_points = int(refit_every), int(max_points)
         self.X = np.zeros((0, self.lower.size))
         self.costs = np.zeros(0)
         self.G: np.ndarray | None = None
         self.f_model = GaussianProcess(self.lower, self.upper)
-        self.g_model = GaussianProcess(self.lower, self.upper)
+        self.g_model = GaussianProcess(self.lower, self.upper, fixed_mean=None if constraint_mean == "data" else 0.0)
         self._fitted_at = -np.inf
         self.columns = np.zeros(0, dtype=int)
 
@@ -93,6 +100,6 @@ class Surrogate:
 
 
 def _conditioned(model: GaussianProcess, X, Y) -> GaussianProcess:
-    local = GaussianProcess(model.lower, model.upper)
+    local = GaussianProcess(model.lower, model.upper, fixed_mean=model.fixed_mean)
     local.theta = model.theta.copy()
     return local.fit(X, Y, optimize=False)
