@@ -18,6 +18,7 @@ import os
 import platform
 import statistics
 import time
+from pathlib import Path
 
 import numpy as np
 from threadpoolctl import threadpool_limits
@@ -34,6 +35,13 @@ def add_history(opt, X, f, G) -> None:
     else:
         opt.surrogate.add(X, f, G)
     opt.evaluations += len(X)
+
+
+def preset_overrides(name: str) -> dict:
+    """The `make` settings an optimizer preset changes from the one it extends (conf/optimizer/NAME.yaml)."""
+    from omegaconf import OmegaConf
+
+    return dict(OmegaConf.load(Path(__file__).resolve().parents[1] / "conf" / "optimizer" / f"{name}.yaml").make)
 
 
 def problem(X, W):
@@ -73,6 +81,7 @@ def main() -> None:
     for name, cls, kw in [("cbo (an ECI step every evaluation)", ConstrainedBO, {"initial_points": 1}),
                           ("bocma (its particle, local and global steps from there)", BOCMA, {"initial_points": 1}),
                           ("cca_gp (screening, an ECI step every 10)", SurrogateScreenedCCA, {}),
+                          ("cca_gp_safe (held to P(feasible) ≥ 0.5)", SurrogateScreenedCCA, preset_overrides("cca_gp_safe")),
                           ("optuna_gp (Optuna's GPSampler, the bo extra)", OptunaGP, {"startup": 1})]:
         if cls.missing():
             print(json.dumps({"method": name, "skipped": cls.missing()}))

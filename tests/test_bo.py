@@ -312,7 +312,7 @@ class _OneConstraintModel:
 
 
 def test_cca_gp_rolls_out_the_most_probably_feasible_draw_when_all_are_screened_out():
-    from wbopt.optim import SurrogateScreenedCCA
+    from wbopt.optim import OnePlusOneCCA, SurrogateScreenedCCA
 
     for rule in ("last", "most_feasible"):
         opt = SurrogateScreenedCCA(2, np.zeros(2), 0.3, (-np.ones(2), np.ones(2)), 3, 50, screen_below=0.9999,
@@ -320,7 +320,7 @@ def test_cca_gp_rolls_out_the_most_probably_feasible_draw_when_all_are_screened_
         opt.tell(opt.ask(), [0.0], [[-1.0]])  # the start, feasible
         model = opt.surrogate = _OneConstraintModel()
         model.asked = []
-        y = opt._screened_step()[0]
+        y = opt.screen.draw(opt, lambda: OnePlusOneCCA.ask(opt), model)[0]
         drawn = np.array(model.asked)
         assert len(drawn) == 6 and opt.screened == 6  # every draw is below the screen
         expected = drawn[np.argmin(drawn[:, 0])] if rule == "most_feasible" else drawn[-1]
@@ -348,7 +348,7 @@ def test_cca_gp_with_a_held_eci_step_rolls_out_nothing_the_models_call_unlikely_
         screened_before = opt.screened
         X = opt.ask()
         modelled = opt.evaluations >= opt.warmup and opt.parent_feasible and opt.surrogate.columns.size
-        if modelled and opt._log_pf(X[0]) < np.log(0.5):
+        if modelled and log_pf(*opt.surrogate.predict(X)[2:])[0] < np.log(0.5):
             below += 1
             capped += opt.screened - screened_before == opt.max_screened
         f, g = p(X[0])

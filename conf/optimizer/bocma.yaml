@@ -22,3 +22,9 @@ make:
   refit_every: 10
   max_points: 300
   n_sobol: 256
+  # beyond the thesis (off: screen_below 0): cca_gp's screen on the particles' candidates and the ECI steps
+  screen_below: 0.0      # a particle candidate with predicted P(feasible) below this is not rolled out
+  max_screened: 20
+  when_all_screened: last  # or most_feasible
+  screen_eci: false      # true: an ECI maximizer below the screen is replaced by a screened particle step
+  constraint_mean: data  # the constraint GPs' prior mean: data or boundary (g = 0)

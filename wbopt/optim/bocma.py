@@ -22,7 +22,8 @@ A local step maximizes over the particle's box π + V u, |u| ≤ √δ·ς·k_m�
 δ the eigenvalues of its covariance, read as variances, k_m = √χ²₀.₉₅(n)) with GPs conditioned
 on the points within the box's largest half-width (Eq. 3.86; at least `local_points` points)
 and the global models' hyperparameters. The thesis leaves the constants open; the defaults
-are ours (conf/optimizer/bocma.yaml).
+are ours (conf/optimizer/bocma.yaml). Beyond the thesis, off by default: the particles' candidates
+and the ECI steps can be held to cca_gp's `Screen` (`screen_below` > 0, `screen_eci`).
 """
 
 from __future__ import annotations
@@ -36,6 +37,7 @@ from wbopt.optim.base import Optimizer, derive_seed
 from wbopt.optim.cbo import check_box, initial_design
 from wbopt.optim.cca import OnePlusOneCCA
 from wbopt.optim.oneplusone import OnePlusOneCMA
+from wbopt.optim.screen import Screen
 from wbopt.optim.surrogate import Surrogate
 
 PHASES = ("initialization", "bootstrapping", "deploy", "optimization")
@@ -46,15 +48,18 @@ class BOCMA(Optimizer):
                  initial_points: int = 5, use_x0: bool = True, bootstrap_after: int = 10,
                  bootstrap_bo_every: int = 10, deploy_limit: int = 30, steps_per_round: int = 5,
                  stagnation_limit: int = 30, death_distance: float = 0.01, box_scale: float = 1.0,
-                 local_points: int = 10, refit_every: int = 10, max_points: int = 300, n_sobol: int = 256):
+                 local_points: int = 10, refit_every: int = 10, max_points: int = 300, n_sobol: int = 256,
+                 screen_below: float = 0.0, max_screened: int = 20, screen_eci: bool = False,
+                 when_all_screened: str = "last", constraint_mean: str = "data"):
         super().__init__(dimension, x0, sigma0, bounds, seed, budget)
         check_box(self, "optimizer.bounds")
+        self.screen = Screen(screen_below, max_screened, when_all_screened, screen_eci)
         self.lam, self.bootstrap_after, self.bootstrap_bo_every = int(particles), int(bootstrap_after), int(bootstrap_bo_every)
         self.deploy_limit, self.steps_per_round = int(deploy_limit), int(steps_per_round)
         self.stagnation_limit, self.death_distance = int(stagnation_limit), float(death_distance)
         self.k_u = float(box_scale)
         self.local_points, self.n_sobol = int(local_points), int(n_sobol)
-        self.surrogate = Surrogate(self.lower, self.upper, refit_every, max_points)
+        self.surrogate = Surrogate(self.lower, self.upper, refit_every, max_points, constraint_mean)
         self._design = deque(initial_design(self.n, int(initial_points), self.lower, self.upper, seed,
                                             self.x0 if use_x0 else None))
         self.phase, self.from_init, self.phase_steps = "initialization", True, 0
@@ -108,9 +113,16 @@ class BOCMA(Optimizer):
                 return log_pf(mu_g, sd_g)
             if kind == "mcd":
                 return log_mcd(X, [q.x for q in self.live], mu_g, sd_g)
-            return log_eci(mu, sd, best, mu_g, sd_g)
+            return self.screen.held(log_eci(mu, sd, best, mu_g, sd_g), mu_g, sd_g)
 
         return maximize(acq, region, self.rng, self.n_sobol)
+
+    def _particle_draw(self, p) -> np.ndarray:
+        """p's next candidate, through the screen when there is one."""
+        if not self.screen.active:
+            return p.ask()
+        self.surrogate.update()
+        return self.screen.draw(p, p.ask, self.surrogate)
 
     def _next_action(self) -> tuple[str, object]:
         if self._design:
@@ -141,10 +153,17 @@ class BOCMA(Optimizer):
         action, p = self._pending = self._next_action()
         if action == "design":
             return self._design.popleft()[None, :]
-        if action in ("bootstrap_step", "particle_step"):
+        if action == "bootstrap_step":
             return p.ask()
-        kind = action.split("_")[1]
-        return self._bo(kind, p if action.startswith("local") else None)[None, :]
+        if action == "particle_step":
+            return self._particle_draw(p)
+        kind, around = action.split("_")[1], (p if action.startswith("local") else None)
+        y = self._bo(kind, around)
+        if kind == "eci" and not self.screen.passes(self.surrogate, y):  # held to the screen: a particle step
+            q = around if around is not None else min(self.live, key=lambda q: q.f)
+            self._pending = ("particle_step", q)
+            return self._particle_draw(q)
+        return y[None, :]
 
     # -- results and transitions -------------------------------------------------------------
     def _tell(self, X, costs, G) -> None:

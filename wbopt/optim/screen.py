@@ -1,0 +1,76 @@
+"""A safety screen on the constraint GPs for the CCA particles of `cca_gp` and `bocma`.
+
+A particle's candidate whose predicted probability of feasibility Π_j P(g_j ≤ 0) is below
+`below` is not rolled out: CCA's constraint update runs on the constraints predicted violated
+(P(g_j ≤ 0) < ½), as if the candidate had been evaluated, and another is drawn — at most
+`max_screened` times, then the last one drawn is rolled out anyway (`when_all_screened: last`)
+or the most probably feasible of them (`most_feasible`). With `hold_eci` an ECI maximizer is
+held to the screen as well: its acquisition loses `ECI_PENALTY` per unit of log P(feasible)
+below log `below`, and a maximizer still below is replaced by a screened particle step.
+`below` = 0 screens nothing.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from scipy.special import ndtr
+
+from wbopt.errors import ConfigError
+from wbopt.optim.acquisition import log_pf
+
+WHEN_ALL_SCREENED = ("last", "most_feasible")
+ECI_PENALTY = 10.0  # per unit of log P(feasible) below log `below`
+
+
+class Screen:
+    def __init__(self, below: float, max_screened: int = 20, when_all_screened: str = "last",
+                 hold_eci: bool = False, key: str = "optimizer.make"):
+        if not 0 <= below < 1:
+            raise ConfigError(f"{key}.screen_below", below, "must be in [0, 1)")
+        if when_all_screened not in WHEN_ALL_SCREENED:
+            raise ConfigError(f"{key}.when_all_screened", when_all_screened, f"expected one of {list(WHEN_ALL_SCREENED)}")
+        self.below, self.max_screened = float(below), int(max_screened)
+        self.when_all_screened, self.hold_eci = when_all_screened, bool(hold_eci)
+        self.screened = 0  # candidates rejected on the models' word, without a rollout
+
+    @property
+    def active(self) -> bool:
+        return self.below > 0
+
+    def passes(self, surrogate, y) -> bool:
+        """Whether a point (an ECI maximizer) may be rolled out: always unless `hold_eci`."""
+        if not (self.hold_eci and self.active) or surrogate.columns.size == 0:
+            return True
+        return float(log_pf(*surrogate.predict(np.atleast_2d(y))[2:])[0]) >= np.log(self.below)
+
+    def held(self, value: np.ndarray, mu_g, sd_g) -> np.ndarray:
+        """An acquisition's log value, less the penalty for P(feasible) below the screen (with `hold_eci`)."""
+        if not (self.hold_eci and self.active):
+            return value
+        return value - ECI_PENALTY * np.maximum(np.log(self.below) - log_pf(mu_g, sd_g), 0.0)
+
+    def draw(self, particle, ask, surrogate) -> np.ndarray:
+        """The particle's next candidate (1, n) that passes, drawn with `ask`; its z set to match."""
+        s = surrogate
+        most = (-np.inf, None)  # (P(feasible), candidate) of the most probably feasible draw
+        for _ in range(self.max_screened):
+            y = ask()
+            if not self.active or s.columns.size == 0:
+                return y
+            mu_g, sd_g = s.predict(y)[2:]
+            p = ndtr(-mu_g[0] / sd_g[0])
+            if np.prod(p) >= self.below:
+                return y
+            if np.prod(p) > most[0]:
+                most = (np.prod(p), y)
+            g = np.zeros(s.G.shape[1])
+            g[s.columns] = mu_g[0]
+            violated = np.zeros(g.size, dtype=bool)
+            violated[s.columns] = p < 0.5
+            particle._infeasible(g, violated)  # CCA learns from the prediction, no rollout spent
+            self.screened += 1
+        if self.when_all_screened == "most_feasible":
+            y = most[1]
+        # the screened draws' updates changed A since y was drawn: the particle is told y in its current frame
+        particle._z = np.linalg.solve(particle.A, (y[0] - particle.x) / particle.sigma)
+        return y
