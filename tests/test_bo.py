@@ -1,6 +1,8 @@
 """The GP layer against scikit-learn, the acquisitions against closed forms, the maximizer on
 known maxima, cbo and cobyqa on known optima, and bocma's state machine (thesis §3.7)."""
 
+from pathlib import Path
+
 import numpy as np
 import pytest
 from scipy.integrate import quad
@@ -358,3 +360,24 @@ def test_cca_gp_with_a_held_eci_step_rolls_out_nothing_the_models_call_unlikely_
     assert below == capped  # a rollout below the screen only where every draw was screened out
     assert opt.eci_steps > 0 and infeasible <= 8  # measured: 6 (the default settings: 12)
     assert (opt.result.cost - p.f_star) / abs(p.f_star) < 1e-4  # measured: 6.6e-5
+
+
+def test_bocma_held_to_the_screen_spends_few_infeasible_evaluations_and_still_reaches_hb():
+    """bocma_safe's settings on hb from its feasible start, 100 evaluations: 3 infeasible (bocma: 58)."""
+    from omegaconf import OmegaConf
+
+    safe = dict(OmegaConf.load(Path(__file__).resolve().parents[1] / "conf" / "optimizer" / "bocma_safe.yaml").make)
+    p = PROBLEMS["hb"]
+    counts = {}
+    for name, kw in (("bocma", {}), ("bocma_safe", safe)):
+        opt = BOCMA(p.dimension, p.x0, 0.1, (p.lower, p.upper), 1, 100, **kw)
+        infeasible = 0
+        while not opt.stop():
+            X = opt.ask()
+            f, g = p(X[0])
+            infeasible += bool(g.max() > 0)
+            opt.tell(X, [f], [g])
+        counts[name] = (infeasible, (opt.result.cost - p.f_star) / abs(p.f_star), opt.screen.screened)
+    assert counts["bocma"][2] == 0 and counts["bocma_safe"][2] > 0  # measured: 91 candidates screened out
+    assert counts["bocma_safe"][0] <= 6 and counts["bocma"][0] >= 40  # measured: 3 and 58
+    assert counts["bocma_safe"][1] < 1e-4  # measured: 1.7e-5 (bocma: 2.1e-6)
