@@ -179,17 +179,27 @@ def test_cca_active_update_fires_only_below_the_fifth_order_ancestor():
 
 
 def test_every_optimizer_yaml_is_its_registered_class_and_back():
+    """A YAML is a registered optimizer, or a preset: another YAML's settings (its defaults list)
+    with some of that class's constructor arguments changed, under a name of its own."""
+    import inspect
     from pathlib import Path
 
     import yaml
 
     conf = Path(__file__).resolve().parents[1] / "conf" / "optimizer"
-    names = {}
+    names, presets = {}, {}
     for path in conf.glob("*.yaml"):
         node = yaml.safe_load(path.read_text())
         assert node["name"] == path.stem
-        names[node["name"]] = node["make"]["_target_"]
-    assert set(names) == set(REGISTRY)
+        if "defaults" in node:
+            presets[path.stem] = node
+        else:
+            names[node["name"]] = node["make"]["_target_"]
+    assert set(names) == set(REGISTRY) and set(presets) == {"cca_gp_safe", "bocma_safe"}
+    for name, node in presets.items():
+        base = node["defaults"][0]
+        assert base in REGISTRY and name not in REGISTRY and "_target_" not in node["make"]
+        assert set(node["make"]) <= set(inspect.signature(REGISTRY[base].cls).parameters), name
     for name, target in names.items():
         REGISTRY.check_config_name(name, target)  # raises on a mismatch
     assert REGISTRY.methods() == [n for n in REGISTRY if n != "handtuned"] and REGISTRY["handtuned"].baseline
