@@ -278,6 +278,18 @@ def test_study_382_reports_targets_infeasible_share_and_method_time(tmp_path):
     assert (tmp_path / "study_382.png").stat().st_size > 0 and "### hb" in (tmp_path / "study_382.md").read_text()
 
 
+def infeasible_evaluations(opt, problem, parent_stays_feasible: bool = False) -> int:
+    """Runs `opt` on `problem` to the end of its budget; how many evaluations were infeasible."""
+    infeasible = 0
+    while not opt.stop():
+        X = opt.ask()
+        f, g = problem(X[0])
+        infeasible += bool(g.max() > 0)
+        opt.tell(X, [f], [g])
+        assert not parent_stays_feasible or opt.incumbent[2]
+    return infeasible
+
+
 def test_cca_gp_spends_fewer_infeasible_rollouts_than_cca_and_its_incumbent_stays_feasible():
     from wbopt.optim import OnePlusOneCCA, SurrogateScreenedCCA
 
@@ -285,13 +297,7 @@ def test_cca_gp_spends_fewer_infeasible_rollouts_than_cca_and_its_incumbent_stay
     out = {}
     for cls in (OnePlusOneCCA, SurrogateScreenedCCA):
         opt = cls(p.dimension, p.x0, 0.1, (p.lower, p.upper), 1, 100)
-        infeasible = 0
-        while not opt.stop():
-            X = opt.ask()
-            f, g = p(X[0])
-            infeasible += bool(g.max() > 0)
-            opt.tell(X, [f], [g])
-            assert opt.incumbent[2]  # the parent is never infeasible (hb's start is feasible)
+        infeasible = infeasible_evaluations(opt, p, parent_stays_feasible=True)  # hb's start is feasible
         out[cls.__name__] = (infeasible, (opt.result.cost - p.f_star) / abs(p.f_star), opt)
     screened = out["SurrogateScreenedCCA"][2]
     assert screened.screened > 0 and screened.eci_steps > 0
@@ -371,12 +377,7 @@ def test_bocma_held_to_the_screen_spends_few_infeasible_evaluations_and_still_re
     counts = {}
     for name, kw in (("bocma", {}), ("bocma_safe", safe)):
         opt = BOCMA(p.dimension, p.x0, 0.1, (p.lower, p.upper), 1, 100, **kw)
-        infeasible = 0
-        while not opt.stop():
-            X = opt.ask()
-            f, g = p(X[0])
-            infeasible += bool(g.max() > 0)
-            opt.tell(X, [f], [g])
+        infeasible = infeasible_evaluations(opt, p)
         counts[name] = (infeasible, (opt.result.cost - p.f_star) / abs(p.f_star), opt.screen.screened)
     assert counts["bocma"][2] == 0 and counts["bocma_safe"][2] > 0  # measured: 91 candidates screened out
     assert counts["bocma_safe"][0] <= 6 and counts["bocma"][0] >= 40  # measured: 3 and 58
