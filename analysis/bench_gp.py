@@ -80,6 +80,8 @@ def main() -> None:
     threadpool_limits(1)  # as the runner does
     for name, cls, kw in [("cbo (an ECI step every evaluation)", ConstrainedBO, {"initial_points": 1}),
                           ("bocma (its particle, local and global steps from there)", BOCMA, {"initial_points": 1}),
+                          ("bocma_safe (the same, held to P(feasible) ≥ 0.5)", BOCMA,
+                           {"initial_points": 1, **preset_overrides("bocma_safe")}),
                           ("cca_gp (screening, an ECI step every 10)", SurrogateScreenedCCA, {}),
                           ("cca_gp_safe (held to P(feasible) ≥ 0.5)", SurrogateScreenedCCA, preset_overrides("cca_gp_safe")),
                           ("optuna_gp (Optuna's GPSampler, the bo extra)", OptunaGP, {"startup": 1})]:
