@@ -369,14 +369,16 @@ def test_cca_gp_with_a_held_eci_step_rolls_out_nothing_the_models_call_unlikely_
 
 
 def test_bocma_held_to_the_screen_spends_few_infeasible_evaluations_and_still_reaches_hb():
-    """bocma_safe's settings on hb from its feasible start, 100 evaluations: 3 infeasible (bocma: 58)."""
-    from omegaconf import OmegaConf
+    """The two presets as Hydra composes them (bocma_safe: bocma's YAML and its own) on hb from its
+    feasible start, 100 evaluations: 3 infeasible against 58."""
+    from conftest import compose_config
 
-    safe = dict(OmegaConf.load(Path(__file__).resolve().parents[1] / "conf" / "optimizer" / "bocma_safe.yaml").make)
     p = PROBLEMS["hb"]
     counts = {}
-    for name, kw in (("bocma", {}), ("bocma_safe", safe)):
-        opt = BOCMA(p.dimension, p.x0, 0.1, (p.lower, p.upper), 1, 100, **kw)
+    for name in ("bocma", "bocma_safe"):
+        make = compose_config([f"optimizer={name}"]).optimizer.make
+        kw = {k: v for k, v in make.items() if not k.startswith("_") and k != "sigma0"}
+        opt = BOCMA(p.dimension, p.x0, make.sigma0, (p.lower, p.upper), 1, 100, **kw)
         infeasible = infeasible_evaluations(opt, p)
         counts[name] = (infeasible, (opt.result.cost - p.f_star) / abs(p.f_star), opt.screen.screened)
     assert counts["bocma"][2] == 0 and counts["bocma_safe"][2] > 0  # measured: 91 candidates screened out

@@ -91,7 +91,7 @@ class BOCMA(Optimizer):
         """Tell p the result at y; a point p did not sample itself enters as its z = A⁻¹(y − x)/σ."""
         before = p.x.copy()
         if not asked:
-            p._z = np.linalg.solve(p.A, (y - p.x) / p.sigma)
+            p.sample_at(y)
         p.tell(y[None, :], [cost], [g])
         p.stagnation = 0 if not np.array_equal(before, p.x) else p.stagnation + 1
 

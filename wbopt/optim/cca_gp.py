@@ -32,7 +32,6 @@ class SurrogateScreenedCCA(OnePlusOneCCA):
         self.local_points, self.warmup, self.n_sobol = int(local_points), int(warmup), int(n_sobol)
         self.surrogate = Surrogate(self.lower, self.upper, refit_every, max_points, constraint_mean)
         self.eci_steps = 0     # evaluations proposed by the local ECI step
-        self._stale = True
 
     @property
     def screened(self) -> int:
@@ -40,12 +39,10 @@ class SurrogateScreenedCCA(OnePlusOneCCA):
         return self.screen.screened
 
     def _models(self) -> bool:
-        """Whether the models may speak (enough points, a feasible parent); updates them if stale."""
+        """Whether the models may speak (enough points, a feasible parent); updates them if so."""
         if not self.parent_feasible or self.evaluations < self.warmup:
             return False
-        if self._stale:
-            self.surrogate.update()
-            self._stale = False
+        self.surrogate.update()
         return True
 
     def ask(self) -> np.ndarray:
@@ -54,7 +51,7 @@ class SurrogateScreenedCCA(OnePlusOneCCA):
         if self.eci_every > 0 and self.evaluations % self.eci_every == 0:
             y = self._local_eci()
             if self.screen.passes(self.surrogate, y):
-                self._z = np.linalg.solve(self.A, (y - self.x) / self.sigma)
+                self.sample_at(y)
                 self.eci_steps += 1
                 return y[None, :]
         return self.screen.draw(self, super().ask, self.surrogate)
@@ -72,5 +69,4 @@ class SurrogateScreenedCCA(OnePlusOneCCA):
 
     def _tell(self, X, costs, G) -> None:
         self.surrogate.add(X, costs, G)
-        self._stale = True
         super()._tell(X, costs, G)

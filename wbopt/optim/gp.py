@@ -7,8 +7,9 @@ summed over the columns, with its analytic gradient, L-BFGS-B in log space, warm
 from the previous fit). Inputs are scaled to the unit box, each output column to zero mean
 and unit variance — or, with a `fixed_mean`, to that prior mean and unit mean square about
 it (a constraint model with prior mean 0 predicts the boundary, P(g ≤ 0) → ½, far from its
-data, where the data's mean would predict the data's feasibility); non-finite outputs (failed rollouts) are replaced by the column's largest
-finite value, so they read as "bad" without breaking the fit.
+data, where the data's mean would predict the data's feasibility); non-finite outputs
+(failed rollouts) are replaced by the column's largest finite value, so they read as "bad"
+without breaking the fit.
 """
 
 from __future__ import annotations

@@ -73,8 +73,12 @@ class OnePlusOneCMA(Optimizer):
                 return y[None, :]
             self._outside_box(z, out)
         y = np.clip(y, self.lower, self.upper)
-        self._z = np.linalg.solve(self.A, (y - self.x) / self.sigma)
+        self.sample_at(y)
         return y[None, :]
+
+    def sample_at(self, y: np.ndarray) -> None:
+        """Make y (n,) the candidate the next tell is about, in the current frame: z = A⁻¹(y − x)/σ."""
+        self._z = np.linalg.solve(self.A, (y - self.x) / self.sigma)
 
     def _outside_box(self, z: np.ndarray, out: np.ndarray) -> None:
         """A candidate left the box (`out`: the 2n bound constraints it violates); resample."""

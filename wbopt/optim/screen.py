@@ -23,12 +23,12 @@ ECI_PENALTY = 10.0  # per unit of log P(feasible) below log `below`
 
 
 class Screen:
-    def __init__(self, below: float, max_screened: int = 20, when_all_screened: str = "last",
-                 hold_eci: bool = False, key: str = "optimizer.make"):
+    def __init__(self, below: float, max_screened: int = 20, when_all_screened: str = "last", hold_eci: bool = False):
         if not 0 <= below < 1:
-            raise ConfigError(f"{key}.screen_below", below, "must be in [0, 1)")
+            raise ConfigError("optimizer.make.screen_below", below, "must be in [0, 1)")
         if when_all_screened not in WHEN_ALL_SCREENED:
-            raise ConfigError(f"{key}.when_all_screened", when_all_screened, f"expected one of {list(WHEN_ALL_SCREENED)}")
+            raise ConfigError("optimizer.make.when_all_screened", when_all_screened,
+                              f"expected one of {list(WHEN_ALL_SCREENED)}")
         self.below, self.max_screened = float(below), int(max_screened)
         self.when_all_screened, self.hold_eci = when_all_screened, bool(hold_eci)
         self.screened = 0  # candidates rejected on the models' word, without a rollout
@@ -59,10 +59,11 @@ class Screen:
                 return y
             mu_g, sd_g = s.predict(y)[2:]
             p = ndtr(-mu_g[0] / sd_g[0])
-            if np.prod(p) >= self.below:
+            feasible = float(np.prod(p))
+            if feasible >= self.below:
                 return y
-            if np.prod(p) > most[0]:
-                most = (np.prod(p), y)
+            if feasible > most[0]:
+                most = (feasible, y)
             g = np.zeros(s.G.shape[1])
             g[s.columns] = mu_g[0]
             violated = np.zeros(g.size, dtype=bool)
@@ -72,5 +73,5 @@ class Screen:
         if self.when_all_screened == "most_feasible":
             y = most[1]
         # the screened draws' updates changed A since y was drawn: the particle is told y in its current frame
-        particle._z = np.linalg.solve(particle.A, (y[0] - particle.x) / particle.sigma)
+        particle.sample_at(y[0])
         return y

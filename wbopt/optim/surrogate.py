@@ -32,6 +32,7 @@ class Surrogate:
         self.f_model = GaussianProcess(self.lower, self.upper)
         self.g_model = GaussianProcess(self.lower, self.upper, fixed_mean=None if constraint_mean == "data" else 0.0)
         self._fitted_at = -np.inf
+        self._updated_at = -1  # number of points at the last update
         self.columns = np.zeros(0, dtype=int)
 
     def add(self, X, costs, G) -> None:
@@ -65,7 +66,11 @@ class Surrogate:
         return np.sort(np.argsort(d, kind="stable")[: self.max_points])
 
     def update(self) -> None:
-        """Condition both models on the points; ML-II refit when `refit_every` points came since."""
+        """Condition both models on the points; ML-II refit when `refit_every` points came since.
+        Without a new point since the last update there is nothing to do."""
+        if len(self.X) == self._updated_at:
+            return
+        self._updated_at = len(self.X)
         refit = len(self.X) - self._fitted_at >= self.refit_every
         if refit:
             self._fitted_at = len(self.X)
