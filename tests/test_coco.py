@@ -6,6 +6,7 @@ from pathlib import Path
 
 import numpy as np
 import pandas as pd
+import pytest
 
 ROOT = Path(__file__).resolve().parents[1]
 
@@ -36,6 +37,31 @@ def test_unknown_method_is_one_line(tmp_path):
     res = subprocess.run([sys.executable, "-m", "wbopt.run.coco", "--methods", "nope", "--out", str(tmp_path)],
                          capture_output=True, text=True, timeout=60)
     assert res.returncode == 2 and res.stderr.startswith("wbopt.run.coco: error: --methods='nope'")
+
+
+def test_an_option_reaches_the_optimizer_and_names_the_data_folder(tmp_path):
+    run = subprocess.run([sys.executable, "-m", "wbopt.run.coco", "--methods", "cca_al", "--option", "al_ipop=true",
+                          "--option", "cca_fraction=0.1", "--name", "cca_al_ipop", "--dimensions", "2", "--instances", "1",
+                          "--functions", "1", "--budget-multiplier", "50", "--out", str(tmp_path)],
+                         capture_output=True, text=True, timeout=300)
+    assert run.returncode == 0, run.stderr[-2000:]
+    assert "'method': 'cca_al_ipop', 'problems': 1" in run.stdout
+    assert list((tmp_path / "exdata" / "wbopt-cca_al_ipop").glob("data_f1/*DIM2.dat"))
+
+
+@pytest.mark.parametrize("args,message", [
+    (["--methods", "cca", "--option", "al_ipop=true"], "--option=al_ipop: cca takes no such option"),
+    (["--methods", "cca", "--option", "budget=5"], "--option=budget: cca takes no such option"),
+    (["--methods", "cca", "--option", "al_ipop"], "--option='al_ipop': expected KEY=VALUE"),
+    (["--methods", "cca,pycma_al", "--name", "x"], "--name='x': needs exactly one method"),
+    (["--methods", "cca_al", "--option", "cca_fraction=2", "--dimensions", "2", "--instances", "1", "--functions", "1"],
+     "optimizer.make.cca_fraction=2: must be in (0, 1) (share of the budget)"),
+])
+def test_a_bad_option_is_one_line(tmp_path, args, message):
+    res = subprocess.run([sys.executable, "-m", "wbopt.run.coco", *args, "--out", str(tmp_path)],
+                         capture_output=True, text=True, timeout=120)
+    assert res.returncode == 2 and res.stderr.strip().splitlines()[-1] == f"wbopt.run.coco: error: {message}"
+    assert "Traceback" not in res.stderr
 
 
 def test_a_run_spends_coco_calls_not_evaluations_and_cca_skips_infeasible_objectives():

@@ -25,6 +25,10 @@ for tol in TOL.values():
 # 4.2e-4 (the AL's own 3.5e-4 there: its last 2850 evaluations are the AL's)
 for problem, cca_al in [("tr2", 1e-9), ("g06", 1e-9), ("hb", 1e-9), ("schwefel240", 5e-3)]:
     TOL[problem]["cca_al"] = cca_al
+# pycma_al_ipop, seed 1: tr2 5.4e-13 (it restarts there once the AL's best stops improving by 1e-12 relative; the
+# AL alone goes on to 4e-15), g06 1.4e-13 and schwefel240 3.5e-4 (no restart: pycma_al's own), hb 8.8e-11
+for problem, ipop in [("tr2", 1e-9), ("g06", 1e-9), ("hb", 1e-9), ("schwefel240", 5e-3)]:
+    TOL[problem]["pycma_al_ipop"] = ipop
 # measured at seed 1 (tr2, g06, hb, schwefel240): cobyqa ≤ 4e-8; cbo 3.2e-5, 3.0e-4, 4.7e-6, 0; bocma 3.1e-6,
 # 7.8e-3, 5.8e-7, 0; cca_gp 7.9e-6, 3.6e-5, 2.0e-7, 0 (the GP methods' margins are wider: BLAS threads change them;
 # with the suite's one BLAS thread cbo ends 8.3e-3 above g06's f*, a different path of its GP fits)

@@ -13,6 +13,7 @@ from wbopt.optim.cobyqa import COBYQABaseline
 from wbopt.optim.oneplusone import OnePlusOneCMA
 from wbopt.optim.optuna_gp import OptunaGP
 from wbopt.optim.pycma_al import PycmaAugmentedLagrangian
+from wbopt.optim.pycma_al_ipop import PycmaALIPOP
 from wbopt.optim.restarts import Restarts
 from wbopt.optim.slsqp import SLSQPBaseline
 from wbopt.optim.single_evaluation import SingleEvaluation
@@ -37,6 +38,7 @@ REGISTRY.register("pycma_al", PycmaAugmentedLagrangian, halfspace_tolerance=1e-6
 REGISTRY.register("bootstrap_cca", BootstrapCCA, halfspace_tolerance=1e-6)
 REGISTRY.register("cobyqa", COBYQABaseline, deterministic=True, halfspace_tolerance=1e-6)
 REGISTRY.register("cca_al", CCAThenAL, halfspace_tolerance=1e-6)
+REGISTRY.register("pycma_al_ipop", PycmaALIPOP, halfspace_tolerance=1e-6)
 # Model-based: GPs updated every evaluation, so the tests give them 150, not 3000, evaluations
 # (measured on the half-space sphere at 150, seeds 1-5: cbo f − f* ≤ 0.020, bocma ≤ 0.67, cca_gp ≤ 0.94).
 REGISTRY.register("cbo", ConstrainedBO, halfspace_tolerance=0.03, model_based=True)
@@ -47,5 +49,5 @@ REGISTRY.register("optuna_gp", OptunaGP, halfspace_tolerance=0.03, model_based=T
 REGISTRY.register("handtuned", SingleEvaluation, baseline=True, deterministic=True)
 
 __all__ = ["REGISTRY", "BOCMA", "BootstrapCCA", "CCAThenAL", "COBYQABaseline", "ConstrainedBO", "Stage", "Stages", "OptimizerEntry", "OptimizerRegistry", "CMAESAdaptivePenalty", "CMAESDeathPenalty", "CMAESVanillaPenalty", "MinimizeResult",
-           "OnePlusOneCCA", "OnePlusOneCMA", "OptimResult", "OptunaGP", "Optimizer", "PycmaAugmentedLagrangian",
+           "OnePlusOneCCA", "OnePlusOneCMA", "OptimResult", "OptunaGP", "Optimizer", "PycmaALIPOP", "PycmaAugmentedLagrangian",
            "Restarts", "SLSQPBaseline", "SingleEvaluation", "SurrogateScreenedCCA", "derive_seed", "minimize"]

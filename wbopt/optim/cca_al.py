@@ -20,17 +20,18 @@ from wbopt.errors import ConfigError
 from wbopt.optim.base import Delegating, derive_seed
 from wbopt.optim.cca import OnePlusOneCCA
 from wbopt.optim.pycma_al import PycmaAugmentedLagrangian
+from wbopt.optim.pycma_al_ipop import PycmaALIPOP
 
 
 class CCAThenAL(Delegating):
     """`cca` for ⌊cca_fraction · budget⌋ evaluations (at least 1), then `pycma_al` from its best."""
 
     def __init__(self, dimension, x0, sigma0: float, bounds, seed, budget, cca_fraction: float = 0.05,
-                 popsize: int | None = None):
+                 popsize: int | None = None, al_ipop: bool = False):
         super().__init__(dimension, x0, sigma0, bounds, seed, budget)
         if isinstance(cca_fraction, bool) or not (isinstance(cca_fraction, (int, float)) and 0 < cca_fraction < 1):
             raise ConfigError("optimizer.make.cca_fraction", cca_fraction, "must be in (0, 1) (share of the budget)")
-        self.popsize = popsize
+        self.popsize, self.al_ipop = popsize, bool(al_ipop)
         first = max(1, int(np.floor(cca_fraction * self.budget)))
         self.inner = OnePlusOneCCA(self.n, self.x0, self.sigma0, (self.lower, self.upper),
                                    derive_seed(self.seed, "cca"), first)
@@ -47,9 +48,10 @@ class CCAThenAL(Delegating):
         x = self.inner.result.x  # cca has evaluated ≥ 1 candidate: its best or least violating
         sigma = self.handover_sigma()
         self.inner.close()
-        self.inner = PycmaAugmentedLagrangian(self.n, x, sigma, (self.lower, self.upper),
-                                              derive_seed(self.seed, "al"), self.budget - self.evaluations,
-                                              popsize=self.popsize)
+        al = PycmaALIPOP if self.al_ipop else PycmaAugmentedLagrangian
+        kw = {"restart_sigma0": self.sigma0} if self.al_ipop else {}  # restarts explore from the run's σ0
+        self.inner = al(self.n, x, sigma, (self.lower, self.upper), derive_seed(self.seed, "al"),
+                        self.budget - self.evaluations, popsize=self.popsize, **kw)
         self.index = 1
 
     def ask(self) -> np.ndarray:

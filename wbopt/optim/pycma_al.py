@@ -18,8 +18,8 @@ class PycmaAugmentedLagrangian(PycmaStrategy):
     """
 
     def __init__(self, dimension, x0, sigma0: float, bounds, seed, budget, popsize: int | None = None,
-                 find_feasible_first: bool = False):
-        super().__init__(dimension, x0, sigma0, bounds, seed, budget, popsize)
+                 find_feasible_first: bool = False, stall_rules: bool = False):
+        super().__init__(dimension, x0, sigma0, bounds, seed, budget, popsize, stall_rules)
         self._values: dict[bytes, tuple[float, np.ndarray]] = {}
         self.cfun = cma.ConstrainedFitnessAL(lambda x: self._values[np.asarray(x, float).tobytes()][0],
                                              lambda x: self._values[np.asarray(x, float).tobytes()][1],

@@ -9,15 +9,19 @@ import numpy as np
 
 from wbopt.optim.base import Optimizer, derive_seed
 
+BUDGET_RULES = ("maxfevals", "maxiter", "ftarget", "timeout")  # pycma rules that are not a stall
+
 
 class PycmaStrategy(Optimizer):
     """sigma0 is relative to the box width per coordinate (the thesis' exploration rate);
     pycma handles the box with its boundary transformation. Sampling uses a Generator
-    seeded from the run seed, not numpy's global RNG. pycma's own stopping rules are off:
-    the budget decides.
+    seeded from the run seed, not numpy's global RNG. The budget decides when the run ends;
+    with `stall_rules`, pycma's own termination rules (tolfun, tolx, tolstagnation, ... at
+    pycma's defaults) are kept, only to say when the ES has `stalled` (they change no draw).
     """
 
-    def __init__(self, dimension, x0, sigma0: float, bounds, seed, budget, popsize: int | None = None):
+    def __init__(self, dimension, x0, sigma0: float, bounds, seed, budget, popsize: int | None = None,
+                 stall_rules: bool = False):
         super().__init__(dimension, x0, sigma0, bounds, seed, budget)
         rng = self.rng
         opts = {
@@ -30,8 +34,10 @@ class PycmaStrategy(Optimizer):
             "verb_log": 0,
             "verb_disp": 0,
             "maxfevals": self.budget,
-            "tolfun": 0, "tolflatfitness": 10**9, "tolfunhist": 0, "tolstagnation": 10**9, "tolx": 0,
         }
+        if not stall_rules:
+            opts.update({"tolfun": 0, "tolflatfitness": 10**9, "tolfunhist": 0, "tolstagnation": 10**9, "tolx": 0})
+        self.stall_rules = stall_rules
         if popsize is not None:
             opts["popsize"] = int(popsize)
         self.es = cma.CMAEvolutionStrategy(self.x0.tolist(), self.sigma0, opts)
@@ -42,6 +48,13 @@ class PycmaStrategy(Optimizer):
     def incumbent_violation(self) -> float:
         """Σ max(0, g) of the latest generation's best-ranked candidate (under a penalty it may violate)."""
         return super().incumbent_violation if self._incumbent_violation is None else self._incumbent_violation
+
+    @property
+    def stalled(self) -> list[str]:
+        """pycma's termination rules that hold now (budget rules left out); [] without stall_rules."""
+        if not self.stall_rules or self.es.countiter == 0:
+            return []
+        return [rule for rule in self.es.stop() if rule not in BUDGET_RULES]
 
     @property
     def popsize(self) -> int:

@@ -17,6 +17,7 @@ wbopt summary table from those files.
 from __future__ import annotations
 
 import argparse
+import inspect
 import os
 import sys
 import time
@@ -24,6 +25,12 @@ from contextlib import contextmanager
 from pathlib import Path
 
 import numpy as np
+import yaml
+
+from wbopt.errors import ConfigError
+
+
+FIXED = ("dimension", "x0", "sigma0", "bounds", "seed", "budget")  # set by the runner and its flags
 
 
 @contextmanager
@@ -37,18 +44,19 @@ def _cwd(path: Path):
 
 
 def run_method(method: str, dimensions: str, instances: str, functions: str | None, budget_multiplier: int,
-               sigma0: float, seed: int, out: Path) -> dict:
+               sigma0: float, seed: int, out: Path, options: dict | None = None, name: str | None = None) -> dict:
     import cocoex
 
     from wbopt.optim import minimize
 
-    options = f"dimensions: {dimensions} instance_indices: {instances}"
+    suite_options = f"dimensions: {dimensions} instance_indices: {instances}"
     if functions:
-        options += f" function_indices: {functions}"
+        suite_options += f" function_indices: {functions}"
+    name = name or method
     t0, count = time.perf_counter(), 0
     with _cwd(out):
-        suite = cocoex.Suite("bbob-constrained", "", options)
-        observer = cocoex.Observer("bbob-constrained", f"result_folder: wbopt-{method} algorithm_name: wbopt-{method}")
+        suite = cocoex.Suite("bbob-constrained", "", suite_options)
+        observer = cocoex.Observer("bbob-constrained", f"result_folder: wbopt-{name} algorithm_name: wbopt-{name}")
         for problem in suite:
             problem.observe_with(observer)
             calls = max(2, budget_multiplier * problem.dimension)
@@ -59,10 +67,10 @@ def run_method(method: str, dimensions: str, instances: str, functions: str | No
             # f is asked only where the method reads it (cca: feasible candidates), g always
             minimize(problem, problem.initial_solution, constraints=problem.constraint, stop=spent,
                      method=method, sigma0=sigma0, budget=calls, seed=seed,  # spent() ends it
-                     bounds=(problem.lower_bounds, problem.upper_bounds))
+                     bounds=(problem.lower_bounds, problem.upper_bounds), **(options or {}))
             problem.free()
             count += 1
-    return {"method": method, "problems": count, "seconds": round(time.perf_counter() - t0, 1)}
+    return {"method": name, "problems": count, "seconds": round(time.perf_counter() - t0, 1)}
 
 
 def main(argv=None) -> int:
@@ -75,9 +83,19 @@ def main(argv=None) -> int:
     ap.add_argument("--sigma0", type=float, default=0.1)
     ap.add_argument("--seed", type=int, default=1)
     ap.add_argument("--out", type=Path, default=Path("runs/coco"))
+    ap.add_argument("--option", action="append", default=[], metavar="KEY=VALUE",
+                    help="an optimizer constructor option (YAML value), e.g. al_ipop=true; repeatable")
+    ap.add_argument("--name", default=None, help="the data folder's name (default: the method's); one method only")
     args = ap.parse_args(argv)
     from wbopt.optim import REGISTRY
 
+    options = {}
+    for item in args.option:
+        key, sep, value = item.partition("=")
+        if not sep or not key.isidentifier():
+            print(f"wbopt.run.coco: error: --option={item!r}: expected KEY=VALUE", file=sys.stderr)
+            return 2
+        options[key] = yaml.safe_load(value)
     methods = args.methods.split(",")
     unknown = [m for m in methods if m not in REGISTRY.methods()]
     if unknown:
@@ -85,13 +103,24 @@ def main(argv=None) -> int:
               f"{sorted(REGISTRY.methods())}", file=sys.stderr)
         return 2
     for m in methods:
+        takes = inspect.signature(REGISTRY[m].cls.__init__).parameters
+        if unknown := [key for key in options if key not in takes or key in FIXED]:
+            print(f"wbopt.run.coco: error: --option={unknown[0]}: {m} takes no such option", file=sys.stderr)
+            return 2
         if why := REGISTRY[m].cls.missing():  # an optional extra that is not installed
             print(f"wbopt.run.coco: error: --methods={m!r}: {why}", file=sys.stderr)
             return 2
+    if args.name and len(methods) > 1:
+        print(f"wbopt.run.coco: error: --name={args.name!r}: needs exactly one method", file=sys.stderr)
+        return 2
     args.out.mkdir(parents=True, exist_ok=True)
     for method in methods:
-        print(run_method(method, args.dimensions, args.instances, args.functions, args.budget_multiplier,
-                         args.sigma0, args.seed, args.out.resolve()))
+        try:
+            print(run_method(method, args.dimensions, args.instances, args.functions, args.budget_multiplier,
+                             args.sigma0, args.seed, args.out.resolve(), options, args.name))
+        except ConfigError as err:  # a bad --option value, named by the optimizer's constructor
+            print(f"wbopt.run.coco: error: {err}", file=sys.stderr)
+            return 2
     return 0
 
 
