@@ -6,8 +6,8 @@
 Each method is told `points` uniform random points of a sphere with `constraints` linear
 constraints (some violated), then timed over the next `evals` asks + tells: the ML-II refit
 every `refit_every` points included. Prints one JSON line per method (median and maximum
-seconds per evaluation, and the refit share), and the machine; optuna_gp only where the bo
-extra is installed.
+seconds per evaluation, and the refit share), and the machine; optuna_gp and scbo only where
+the bo extra is installed.
 """
 
 from __future__ import annotations
@@ -23,12 +23,15 @@ from pathlib import Path
 import numpy as np
 from threadpoolctl import threadpool_limits
 
-from wbopt.optim import BOCMA, ConstrainedBO, OptunaGP, SurrogateScreenedCCA
+from wbopt.optim import BOCMA, SCBO, ConstrainedBO, OptunaGP, SurrogateScreenedCCA
 
 
 def add_history(opt, X, f, G) -> None:
     """The warm-up history, as if the method had asked it: into wbopt's GP models, or as
-    completed Optuna trials with their constraint values (optuna_gp)."""
+    completed Optuna trials with their constraint values (optuna_gp), or told (scbo keeps its data)."""
+    if isinstance(opt, SCBO):
+        opt.tell(X, f, G)  # counts the evaluations itself
+        return
     if isinstance(opt, OptunaGP):
         for x, c, g in zip(X, f, G):
             opt.add_trial(x, c, g)
@@ -84,7 +87,9 @@ def main() -> None:
                            {"initial_points": 1, **preset_overrides("bocma_safe")}),
                           ("cca_gp (screening, an ECI step every 10)", SurrogateScreenedCCA, {}),
                           ("cca_gp_safe (held to P(feasible) ≥ 0.5)", SurrogateScreenedCCA, preset_overrides("cca_gp_safe")),
-                          ("optuna_gp (Optuna's GPSampler, the bo extra)", OptunaGP, {"startup": 1})]:
+                          ("optuna_gp (Optuna's GPSampler, the bo extra)", OptunaGP, {"startup": 1}),
+                          ("scbo (BoTorch's SCBO, the bo extra, its YAML's refit every 10)", SCBO,
+                           {"initial_points": 1, "refit_every": 10})]:
         if cls.missing():
             print(json.dumps({"method": name, "skipped": cls.missing()}))
             continue

@@ -15,6 +15,7 @@ from wbopt.optim.optuna_gp import OptunaGP
 from wbopt.optim.pycma_al import PycmaAugmentedLagrangian
 from wbopt.optim.pycma_al_ipop import PycmaALIPOP
 from wbopt.optim.restarts import Restarts
+from wbopt.optim.scbo import SCBO
 from wbopt.optim.slsqp import SLSQPBaseline
 from wbopt.optim.single_evaluation import SingleEvaluation
 from wbopt.optim.stages import Stage, Stages
@@ -46,8 +47,9 @@ REGISTRY.register("bocma", BOCMA, halfspace_tolerance=1.0, model_based=True)
 REGISTRY.register("cca_gp", SurrogateScreenedCCA, halfspace_tolerance=1.5, model_based=True)
 # Optional (the bo extra): skipped by the tests where it is not installed (OptunaGP.missing()).
 REGISTRY.register("optuna_gp", OptunaGP, halfspace_tolerance=0.03, model_based=True)
+REGISTRY.register("scbo", SCBO, halfspace_tolerance=0.03, model_based=True)
 REGISTRY.register("handtuned", SingleEvaluation, baseline=True, deterministic=True)
 
 __all__ = ["REGISTRY", "BOCMA", "BootstrapCCA", "CCAThenAL", "COBYQABaseline", "ConstrainedBO", "Stage", "Stages", "OptimizerEntry", "OptimizerRegistry", "CMAESAdaptivePenalty", "CMAESDeathPenalty", "CMAESVanillaPenalty", "MinimizeResult",
            "OnePlusOneCCA", "OnePlusOneCMA", "OptimResult", "OptunaGP", "Optimizer", "PycmaALIPOP", "PycmaAugmentedLagrangian",
-           "Restarts", "SLSQPBaseline", "SingleEvaluation", "SurrogateScreenedCCA", "derive_seed", "minimize"]
+           "Restarts", "SCBO", "SLSQPBaseline", "SingleEvaluation", "SurrogateScreenedCCA", "derive_seed", "minimize"]
