@@ -49,3 +49,17 @@ def pytest_collection_modifyitems(config, items):
         for value in (spec.params.values() if spec else ()):
             if isinstance(value, str) and value in missing:
                 item.add_marker(pytest.mark.skip(reason=f"{value} {missing[value]}"))
+
+
+def ask_tell(opt, problem, k, corrupt=()):
+    """k one-point evaluations of an ask/tell optimizer (the BO wrappers' tests); in those listed in
+    `corrupt` the cost and the first constraint value are NaN."""
+    asked = []
+    for i in range(k):
+        x = opt.ask()
+        f, g = problem(x[0])
+        if i in corrupt:
+            f, g = np.nan, np.r_[np.nan, g[1:]]
+        opt.tell(x, [f], [g])
+        asked.append(x[0])
+    return np.array(asked)

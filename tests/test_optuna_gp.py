@@ -1,5 +1,5 @@
 """optimizer=optuna_gp, Optuna's GPSampler with constraints (the optional bo extra): refused with one
-line where the extra is missing (as in CI), and on known optima where it is installed."""
+line where the extra is missing (as in CI; scbo's refusal too), and on known optima where it is installed."""
 
 import subprocess
 import sys
@@ -7,41 +7,33 @@ import sys
 import numpy as np
 import pytest
 
+from tests.conftest import ask_tell
 from wbopt.errors import ConfigError
-from wbopt.optim import OptunaGP, minimize
+from wbopt.optim import REGISTRY, SCBO, OptunaGP, minimize
 from wbopt.optim.problems import PROBLEMS
 
 INSTALLED = OptunaGP.missing() is None
 needs_extra = pytest.mark.skipif(not INSTALLED, reason="optuna_gp needs the bo extra")
-MESSAGE = "optimizer.name='optuna_gp': needs the bo extra: pip install 'wbopt[bo]' (optuna >= 5 with torch)"
 
 
-@pytest.mark.skipif(INSTALLED, reason="the bo extra is installed")
-def test_without_the_extra_the_config_is_refused_in_one_line_before_any_rollout(tmp_path):
+# classes, not names: conftest skips a test parametrized by the name of a method that is not installed
+@pytest.mark.parametrize("cls,needs", [(OptunaGP, "optuna >= 5 with torch"), (SCBO, "botorch with torch")])
+def test_without_the_extra_the_config_is_refused_in_one_line_before_any_rollout(tmp_path, cls, needs):
+    if cls.missing() is None:
+        pytest.skip("the bo extra is installed")
+    (method,) = [name for name, entry in REGISTRY.items() if entry.cls is cls]
+    message = f"optimizer.name='{method}': needs the bo extra: pip install 'wbopt[bo]' ({needs})"
     with pytest.raises(ConfigError) as err:
-        minimize(PROBLEMS["g06"], PROBLEMS["g06"].x0, method="optuna_gp", budget=3)
-    assert str(err.value) == MESSAGE
-    res = subprocess.run([sys.executable, "-m", "wbopt.run.app", "experiment=jaco_wall", "optimizer=optuna_gp",
+        minimize(PROBLEMS["g06"], PROBLEMS["g06"].x0, method=method, budget=3)
+    assert str(err.value) == message
+    res = subprocess.run([sys.executable, "-m", "wbopt.run.app", "experiment=jaco_wall", f"optimizer={method}",
                           f"hydra.run.dir={tmp_path / 'run'}"], capture_output=True, text=True, timeout=120)
-    assert res.returncode == 2 and res.stderr.strip() == f"wbopt: error: {MESSAGE}" and not (tmp_path / "run").exists()
-    res = subprocess.run([sys.executable, "-m", "wbopt.run.coco", "--methods", "cca,optuna_gp", "--out", str(tmp_path)],
+    assert res.returncode == 2 and res.stderr.strip() == f"wbopt: error: {message}" and not (tmp_path / "run").exists()
+    res = subprocess.run([sys.executable, "-m", "wbopt.run.coco", "--methods", f"cca,{method}", "--out", str(tmp_path)],
                          capture_output=True, text=True, timeout=120)
-    assert res.returncode == 2 and res.stderr.strip() == ("wbopt.run.coco: error: --methods='optuna_gp': needs the bo "
-                                                          "extra: pip install 'wbopt[bo]' (optuna >= 5 with torch)")
+    assert res.returncode == 2 and res.stderr.strip() == (f"wbopt.run.coco: error: --methods='{method}': needs the bo "
+                                                          f"extra: pip install 'wbopt[bo]' ({needs})")
     assert not (tmp_path / "exdata").exists()  # refused before cca ran
-
-
-def ask_tell(opt, problem, k, corrupt=()):
-    """k evaluations; in those listed in `corrupt` the cost and the first constraint value are NaN."""
-    asked = []
-    for i in range(k):
-        x = opt.ask()
-        f, g = problem(x[0])
-        if i in corrupt:
-            f, g = np.nan, np.r_[np.nan, g[1:]]
-        opt.tell(x, [f], [g])
-        asked.append(x[0])
-    return np.array(asked)
 
 
 @needs_extra

@@ -1,12 +1,10 @@
 """optimizer=scbo, SCBO on BoTorch (the optional bo extra): TuRBO's trust-region rules (always),
-a one-line refusal where the extra is missing (as in CI), known optima where it is installed."""
-
-import subprocess
-import sys
+a one-line refusal where the extra is missing (in test_optuna_gp.py), known optima where it is installed."""
 
 import numpy as np
 import pytest
 
+from tests.conftest import ask_tell
 from wbopt.errors import ConfigError
 from wbopt.optim import SCBO, minimize
 from wbopt.optim.problems import PROBLEMS
@@ -14,7 +12,6 @@ from wbopt.optim.trust_region import TrustRegion
 
 INSTALLED = SCBO.missing() is None
 needs_extra = pytest.mark.skipif(not INSTALLED, reason="scbo needs the bo extra")
-MESSAGE = "optimizer.name='scbo': needs the bo extra: pip install 'wbopt[bo]' (botorch with torch)"
 
 
 def test_the_side_doubles_after_successes_halves_after_failures_and_restarts_below_its_minimum():
@@ -52,29 +49,6 @@ def test_bad_region_settings_are_refused_by_key(kw, message):
     with pytest.raises(ConfigError) as err:
         TrustRegion(**kw)
     assert str(err.value) == message
-
-
-@pytest.mark.skipif(INSTALLED, reason="the bo extra is installed")
-def test_without_the_extra_the_config_is_refused_in_one_line_before_any_rollout(tmp_path):
-    with pytest.raises(ConfigError) as err:
-        minimize(PROBLEMS["g06"], PROBLEMS["g06"].x0, method="scbo", budget=3)
-    assert str(err.value) == MESSAGE
-    res = subprocess.run([sys.executable, "-m", "wbopt.run.app", "experiment=jaco_wall", "optimizer=scbo",
-                          f"hydra.run.dir={tmp_path / 'run'}"], capture_output=True, text=True, timeout=120)
-    assert res.returncode == 2 and res.stderr.strip() == f"wbopt: error: {MESSAGE}" and not (tmp_path / "run").exists()
-
-
-def ask_tell(opt, problem, k, corrupt=()):
-    """k evaluations; in those listed in `corrupt` the cost and the first constraint value are NaN."""
-    asked = []
-    for i in range(k):
-        x = opt.ask()
-        f, g = problem(x[0])
-        if i in corrupt:
-            f, g = np.nan, np.r_[np.nan, g[1:]]
-        opt.tell(x, [f], [g])
-        asked.append(x[0])
-    return np.array(asked)
 
 
 @needs_extra

@@ -5,7 +5,7 @@ Stalled means both: one of pycma's own termination rules holds (tolfun, tolx, ..
 defaults: the ES has contracted), and the best feasible cost has not improved by more than
 1e-12·max(1, |f|) for 10 + ⌈30 n / λ⌉ generations (pycma's tolfun history). pycma's rules alone
 are not enough under the AL: its fitness range falls below tolfun while the multipliers are
-still moving the mean, and pycma_al goes on converging (tr2: from 7.5e-9 to 4e-15 above f*).
+still moving the mean, and pycma_al goes on converging (tr2: from 3.7e-9 to 4e-15 of f*).
 Until its first stall the run is `pycma_al`'s, draw for draw (same seeds, and pycma's rules
 change no draw), so it reaches every target `pycma_al` reaches before that point; the
 remaining budget then goes to a fresh ES and a fresh Lagrangian from a uniform point in the
