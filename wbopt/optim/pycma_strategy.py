@@ -34,6 +34,7 @@ class PycmaStrategy(Optimizer):
             "verb_log": 0,
             "verb_disp": 0,
             "maxfevals": self.budget,
+            "signals_filename": "",  # pycma's stop() would otherwise read options from ./cma_signals.in
         }
         if not stall_rules:
             opts.update({"tolfun": 0, "tolflatfitness": 10**9, "tolfunhist": 0, "tolstagnation": 10**9, "tolx": 0})
