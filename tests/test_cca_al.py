@@ -55,3 +55,16 @@ def test_a_better_point_of_the_cca_stage_stays_the_result_through_the_al_stage()
 def test_a_fraction_outside_zero_one_is_refused(fraction):
     with pytest.raises(ConfigError, match=r"^optimizer\.make\.cca_fraction=.*: must be in \(0, 1\) \(share of the budget\)$"):
         CCAThenAL(N, np.zeros(N), 0.1, BOX, seed=1, budget=100, cca_fraction=fraction)
+
+
+def test_with_al_ipop_the_second_stage_restarts_from_the_runs_sigma0():
+    from wbopt.optim import PycmaALIPOP
+
+    opt = CCAThenAL(N, np.full(N, 2.0), 0.1, BOX, seed=4, budget=1000, cca_fraction=0.2, al_ipop=True)
+    while not opt.stop():
+        X = opt.ask()
+        if opt.stage == 1 and not isinstance(opt.inner, PycmaALIPOP):
+            raise AssertionError("the AL stage is not pycma_al_ipop")
+        opt.tell(X, *sphere_with_halfspace(X))
+    assert opt.inner.restart_sigma0 == 0.1 and opt.inner.sigma0 < 0.1  # its first ES: cca's (shrunk) spread
+    assert opt.result.feasible and 1.0 <= opt.result.cost < 1.0 + 1e-3  # as without restarts (first test)

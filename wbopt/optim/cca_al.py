@@ -10,6 +10,7 @@ point over both stages is the result (the base class keeps it), so no infeasible
 reported; the AL's mean, and with it the incumbent the tables log, may leave the feasible
 region, as pycma_al's does. The table's `stage` is 0 (cca) or 1 (AL). The budget counts
 candidates; under COCO's call count (f and g) cca's share costs up to twice as many calls.
+With `al_ipop` the second stage is `pycma_al_ipop` (IPOP restarts from the run's σ0).
 """
 
 from __future__ import annotations
