@@ -68,3 +68,10 @@ def test_with_al_ipop_the_second_stage_restarts_from_the_runs_sigma0():
         opt.tell(X, *sphere_with_halfspace(X))
     assert opt.inner.restart_sigma0 == 0.1 and opt.inner.sigma0 < 0.1  # its first ES: cca's (shrunk) spread
     assert opt.result.feasible and 1.0 <= opt.result.cost < 1.0 + 1e-3  # as without restarts (first test)
+
+
+@pytest.mark.parametrize("value", ["yes", 1, None])
+def test_al_ipop_must_be_a_boolean(value):
+    with pytest.raises(ConfigError) as err:
+        CCAThenAL(N, np.zeros(N), 0.1, BOX, seed=1, budget=100, al_ipop=value)
+    assert str(err.value) == f"optimizer.make.al_ipop={value!r}: must be true or false"

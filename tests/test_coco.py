@@ -52,6 +52,7 @@ def test_an_option_reaches_the_optimizer_and_names_the_data_folder(tmp_path):
 @pytest.mark.parametrize("args,message", [
     (["--methods", "cca", "--option", "al_ipop=true"], "--option=al_ipop: cca takes no such option"),
     (["--methods", "cca", "--option", "budget=5"], "--option=budget: cca takes no such option"),
+    (["--methods", "cca", "--option", "self=5"], "--option=self: cca takes no such option"),
     (["--methods", "cca", "--option", "al_ipop"], "--option='al_ipop': expected KEY=VALUE"),
     (["--methods", "cca,pycma_al", "--name", "x"], "--name='x': needs exactly one method"),
     (["--methods", "cca_al", "--option", "cca_fraction=2", "--dimensions", "2", "--instances", "1", "--functions", "1"],

@@ -1,6 +1,7 @@
 # pycma's augmented Lagrangian with IPOP restarts (wbopt/optim/pycma_al_ipop.py): pycma_al, draw for
-# draw, until pycma's own termination rules say it stalled; then a fresh ES and Lagrangian from a
-# uniform point in the box with twice the population, until the budget ends. Best feasible point kept.
+# draw, until it stalls (one of pycma's termination rules holds and the best feasible cost has not
+# improved for 10 + ⌈30n/λ⌉ generations); then a fresh ES and Lagrangian from a uniform point in the
+# box with twice the population, until the budget ends. Best feasible point kept.
 name: pycma_al_ipop
 x0: random           # as pycma_al
 make:

@@ -32,7 +32,9 @@ class CCAThenAL(Delegating):
         super().__init__(dimension, x0, sigma0, bounds, seed, budget)
         if isinstance(cca_fraction, bool) or not (isinstance(cca_fraction, (int, float)) and 0 < cca_fraction < 1):
             raise ConfigError("optimizer.make.cca_fraction", cca_fraction, "must be in (0, 1) (share of the budget)")
-        self.popsize, self.al_ipop = popsize, bool(al_ipop)
+        if not isinstance(al_ipop, bool):
+            raise ConfigError("optimizer.make.al_ipop", al_ipop, "must be true or false")
+        self.popsize, self.al_ipop = popsize, al_ipop
         first = max(1, int(np.floor(cca_fraction * self.budget)))
         self.inner = OnePlusOneCCA(self.n, self.x0, self.sigma0, (self.lower, self.upper),
                                    derive_seed(self.seed, "cca"), first)

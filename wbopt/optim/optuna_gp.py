@@ -73,9 +73,9 @@ class OptunaGP(Optimizer):
 
     def _finite(self, cost: float, g: np.ndarray) -> tuple[float, np.ndarray]:
         """The values as told to Optuna: a non-finite one becomes the largest finite one seen so far."""
-        self._largest_cost = _running_max(self._largest_cost, np.array([cost]))
-        self._largest_g = _running_max(self._largest_g, g)
-        return float(_fill(np.array([cost]), self._largest_cost)[0]), _fill(g, self._largest_g)
+        self._largest_cost = running_max(self._largest_cost, np.array([cost]))
+        self._largest_g = running_max(self._largest_g, g)
+        return float(fill_non_finite(np.array([cost]), self._largest_cost)[0]), fill_non_finite(g, self._largest_g)
 
     def add_trial(self, x, cost: float, g) -> None:
         """A completed trial at x with its (finite) cost and constraint values, as if it had been asked
@@ -102,12 +102,12 @@ def _set_constraints(trial, g) -> None:
         trial.set_constraint(f"g{j:03d}", float(value))
 
 
-def _running_max(largest, values: np.ndarray) -> np.ndarray:
+def running_max(largest, values: np.ndarray) -> np.ndarray:
     """Elementwise largest finite value so far (−inf where none was finite yet)."""
     finite = np.where(np.isfinite(values), values, -np.inf)
     return finite if largest is None else np.maximum(largest, finite)
 
 
-def _fill(values: np.ndarray, largest: np.ndarray) -> np.ndarray:
+def fill_non_finite(values: np.ndarray, largest: np.ndarray) -> np.ndarray:
     """values with each non-finite one replaced by the largest finite one seen (1 before any)."""
     return np.where(np.isfinite(values), values, np.where(np.isfinite(largest), largest, 1.0))

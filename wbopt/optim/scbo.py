@@ -30,7 +30,7 @@ import numpy as np
 from wbopt.errors import ConfigError
 from wbopt.optim.base import Optimizer, derive_seed
 from wbopt.optim.cbo import check_box, initial_design
-from wbopt.optim.optuna_gp import _fill, _running_max
+from wbopt.optim.optuna_gp import fill_non_finite, running_max
 from wbopt.optim.trust_region import TrustRegion
 
 INSTALL = "needs the bo extra: pip install 'wbopt[bo]' (botorch with torch)"
@@ -76,11 +76,11 @@ class SCBO(Optimizer):
     def _tell(self, X, costs, G) -> None:
         before = self._best_index() if self._U else None
         for x, c, g in zip(X, costs, G):
-            self._largest_cost = _running_max(self._largest_cost, np.array([c]))
-            self._largest_g = _running_max(self._largest_g, g)
+            self._largest_cost = running_max(self._largest_cost, np.array([c]))
+            self._largest_g = running_max(self._largest_g, g)
             self._U.append((x - self.lower) / (self.upper - self.lower))
-            self._cost.append(float(_fill(np.array([c]), self._largest_cost)[0]))
-            self._G.append(_fill(np.asarray(g, float), self._largest_g))
+            self._cost.append(float(fill_non_finite(np.array([c]), self._largest_cost)[0]))
+            self._G.append(fill_non_finite(np.asarray(g, float), self._largest_g))
         if before is not None and not self._design:
             self.region.update(self._improved(before))
 
@@ -136,7 +136,8 @@ class SCBO(Optimizer):
         pert = lo + (hi - lo) * sobol.draw(self.candidates, dtype=torch.double).numpy()
         rng = np.random.default_rng(derive_seed(self.seed, f"mask{self._asks}"))
         mask = rng.random((self.candidates, self.n)) <= min(20.0 / self.n, 1.0)
-        mask[np.flatnonzero(~mask.any(axis=1)), rng.integers(0, self.n, size=int((~mask.any(axis=1)).sum()))] = True
+        empty = np.flatnonzero(~mask.any(axis=1))  # every candidate changes at least one coordinate
+        mask[empty, rng.integers(0, self.n, size=empty.size)] = True
         return np.where(mask, pert, centre)
 
     def ask(self) -> np.ndarray:

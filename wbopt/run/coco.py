@@ -30,7 +30,7 @@ import yaml
 from wbopt.errors import ConfigError
 
 
-FIXED = ("dimension", "x0", "sigma0", "bounds", "seed", "budget")  # set by the runner and its flags
+FIXED = ("self", "dimension", "x0", "sigma0", "bounds", "seed", "budget")  # set by the runner and its flags
 
 
 @contextmanager
