@@ -371,7 +371,7 @@ def test_cca_gp_with_a_held_eci_step_rolls_out_nothing_the_models_call_unlikely_
 def test_bocma_held_to_the_screen_spends_few_infeasible_evaluations_and_still_reaches_hb():
     """The two presets as Hydra composes them (bocma_safe: bocma's YAML and its own) on hb from its
     feasible start, 100 evaluations: 3 infeasible against 58."""
-    from conftest import compose_config
+    from tests.conftest import compose_config
 
     p = PROBLEMS["hb"]
     counts = {}
