@@ -60,13 +60,18 @@ def test_a_fraction_outside_zero_one_is_refused(fraction):
 def test_with_al_ipop_the_second_stage_restarts_from_the_runs_sigma0():
     from wbopt.optim import PycmaALIPOP
 
-    opt = CCAThenAL(N, np.full(N, 2.0), 0.1, BOX, seed=4, budget=1000, cca_fraction=0.2, al_ipop=True)
+    # 3000 evaluations: the first AL converges and stalls, so one restart happens (1000 gave none)
+    opt = CCAThenAL(N, np.full(N, 2.0), 0.1, BOX, seed=4, budget=3000, cca_fraction=0.2, al_ipop=True)
+    first_sigma0 = None
     while not opt.stop():
         X = opt.ask()
-        if opt.stage == 1 and not isinstance(opt.inner, PycmaALIPOP):
-            raise AssertionError("the AL stage is not pycma_al_ipop")
+        if opt.stage == 1:
+            if not isinstance(opt.inner, PycmaALIPOP):
+                raise AssertionError("the AL stage is not pycma_al_ipop")
+            first_sigma0 = opt.inner.inner.sigma0 if first_sigma0 is None else first_sigma0
         opt.tell(X, *sphere_with_halfspace(X))
-    assert opt.inner.restart_sigma0 == 0.1 and opt.inner.sigma0 < 0.1  # its first ES: cca's (shrunk) spread
+    assert first_sigma0 < 0.1  # the first ES starts from cca's (shrunk) spread
+    assert opt.inner.restart >= 1 and opt.inner.inner.sigma0 == 0.1  # a restart starts from the run's σ0
     assert opt.result.feasible and 1.0 <= opt.result.cost < 1.0 + 1e-3  # as without restarts (first test)
 
 

@@ -37,6 +37,17 @@ def test_sanitize_maps_nan_and_minus_inf_to_the_worst_values():
     assert G.tolist() == [[np.inf, 1.0], [-np.inf, 0.0], [np.inf, -1.0], [0.5, -2.0]]
 
 
+def test_a_non_finite_value_is_told_as_the_largest_finite_one_seen_so_far():
+    from wbopt.nonfinite import fill_non_finite, running_max
+
+    largest = running_max(None, np.array([np.nan, 2.0]))  # nothing finite yet in the first column
+    assert np.array_equal(largest, [-np.inf, 2.0])
+    assert np.array_equal(fill_non_finite(np.array([np.inf, np.nan]), largest), [1.0, 2.0])
+    largest = running_max(largest, np.array([-3.0, 1.0]))
+    assert np.array_equal(largest, [-3.0, 2.0])
+    assert np.array_equal(fill_non_finite(np.array([np.nan, 0.5]), largest), [-3.0, 0.5])
+
+
 def test_an_evaluation_with_nan_values_is_an_infinite_violation_or_a_rejected_cost():
     ev = Evaluation(-1.0, 1.0, np.array([-1.0, np.nan]), True, "ok", "", 0.0)
     assert not ev.feasible and ev.max_violation == np.inf and ev.g.tolist() == [-1.0, np.inf]

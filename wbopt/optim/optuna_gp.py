@@ -21,6 +21,7 @@ import numpy as np
 
 from wbopt.errors import ConfigError
 from wbopt.optim.base import Optimizer, derive_seed
+from wbopt.nonfinite import fill_non_finite, running_max
 from wbopt.optim.cbo import check_box, initial_design
 
 INSTALL = "needs the bo extra: pip install 'wbopt[bo]' (optuna >= 5 with torch)"
@@ -101,13 +102,3 @@ def _set_constraints(trial, g) -> None:
     for j, value in enumerate(g):
         trial.set_constraint(f"g{j:03d}", float(value))
 
-
-def running_max(largest, values: np.ndarray) -> np.ndarray:
-    """Elementwise largest finite value so far (−inf where none was finite yet)."""
-    finite = np.where(np.isfinite(values), values, -np.inf)
-    return finite if largest is None else np.maximum(largest, finite)
-
-
-def fill_non_finite(values: np.ndarray, largest: np.ndarray) -> np.ndarray:
-    """values with each non-finite one replaced by the largest finite one seen (1 before any)."""
-    return np.where(np.isfinite(values), values, np.where(np.isfinite(largest), largest, 1.0))

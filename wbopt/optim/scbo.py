@@ -28,9 +28,9 @@ import warnings
 import numpy as np
 
 from wbopt.errors import ConfigError
+from wbopt.nonfinite import fill_non_finite, running_max
 from wbopt.optim.base import Optimizer, derive_seed
 from wbopt.optim.cbo import check_box, initial_design
-from wbopt.optim.optuna_gp import fill_non_finite, running_max
 from wbopt.optim.trust_region import TrustRegion
 
 INSTALL = "needs the bo extra: pip install 'wbopt[bo]' (botorch with torch)"
