@@ -80,3 +80,35 @@ def test_al_ipop_must_be_a_boolean(value):
     with pytest.raises(ConfigError) as err:
         CCAThenAL(N, np.zeros(N), 0.1, BOX, seed=1, budget=100, al_ipop=value)
     assert str(err.value) == f"optimizer.make.al_ipop={value!r}: must be true or false"
+
+
+def test_the_polish_starts_from_the_best_feasible_point_once_the_al_is_narrow_and_the_al_resumes():
+    from wbopt.optim import SLSQPBaseline
+
+    opt = CCAThenAL(N, np.full(N, 2.0), 0.1, BOX, seed=4, budget=1500, cca_fraction=0.2, polish_below=1e-3)
+    stages, al_before, spread_before = [], None, None
+    while not opt.stop():
+        best, stage, inner = opt.result.x, opt.stage, opt.inner  # result.x: a new array on each improvement
+        spread = opt.al_spread()
+        X = opt.ask()
+        if opt.stage == 2 and stage == 1:  # the polish started in this ask
+            assert isinstance(opt.inner, SLSQPBaseline) and spread < 1e-3 <= spread_before
+            np.testing.assert_array_equal(opt.inner.x0, best)
+            al_before = inner
+        if opt.stage == 1 and stage == 2:  # the polish converged: the same AL goes on
+            assert opt.inner is al_before
+        spread_before = spread if opt.stage == 1 else spread_before
+        stages += [opt.stage] * len(X)
+        opt.tell(X, *sphere_with_halfspace(X))
+        assert opt.result.feasible
+    blocks = [s for i, s in enumerate(stages) if i == 0 or s != stages[i - 1]]
+    assert blocks == [0, 1, 2, 1] and opt.polishes == 1
+    # f* = 1 at x = (1, 0, …): the polish ends 2·margin (1e-9) inside; without it 5.5e-6 (measured)
+    assert 0 < opt.result.cost - 1.0 <= 3e-9
+
+
+@pytest.mark.parametrize("value", [0, 1, True, "small"])
+def test_polish_below_outside_zero_one_is_refused(value):
+    with pytest.raises(ConfigError) as err:
+        CCAThenAL(N, np.zeros(N), 0.1, BOX, seed=1, budget=100, polish_below=value)
+    assert str(err.value) == f"optimizer.make.polish_below={value!r}: must be in (0, 1) (fraction of the box width) or null"

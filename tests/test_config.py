@@ -65,7 +65,7 @@ def wbopt(*args, cwd):
     ("optimizer.make.sigma0=-0.1", "optimizer.make.sigma0=-0.1: must be > 0 (fraction of the box width)"),
     ("constraints.wall.obstacle=table", "constraints.wall.obstacle='table': no such object in scene"),
     ("experiment=nope", "experiment=nope: no such config (available: g06, g07, g09, g10, hb, icub_one_hand, icub_standup, icub_standup_handtuned, icub_two_hands, jaco_wall"),
-    ("optimizer=nope", "optimizer=nope: no such config (available: bocma, bocma_safe, bootstrap_cca, cbo, cca, cca_al, cca_gp, cca_gp_safe, cmaes, "),
+    ("optimizer=nope", "optimizer=nope: no such config (available: bocma, bocma_safe, bootstrap_cca, cbo, cca, cca_al, cca_al_sqp, cca_gp, cca_gp_safe, cmaes, "),
     ("sim.q0_deg=[0,0,0,0,0,0]", "sim.q0_deg=[0, 0, 0, 0, 0, 0]: j2s6s200_joint_2 at 0° is outside its limits [47, 313]°"),
     ("seed=-3", "seed=-3: must be an integer in [0, 4294967295]"),
 ])

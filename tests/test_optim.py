@@ -215,7 +215,7 @@ def test_a_taken_name_is_refused():
                               "not mypkg.MyOptimizer")
     with pytest.raises(ConfigError) as err:
         REGISTRY.method("handtuned")
-    assert str(err.value).startswith("method='handtuned': expected one of ['bocma', 'bootstrap_cca', 'cbo', 'cca', 'cca_al', 'cca_gp'")
+    assert str(err.value).startswith("method='handtuned': expected one of ['bocma', 'bootstrap_cca', 'cbo', 'cca', 'cca_al', 'cca_al_sqp', 'cca_gp'")
 
 
 def test_cca_feasibility_cost_weight_leaves_the_infeasible_region_at_better_points():

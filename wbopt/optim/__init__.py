@@ -6,6 +6,7 @@ from wbopt.optim.bootstrap_cca import BootstrapCCA
 from wbopt.optim.cbo import ConstrainedBO
 from wbopt.optim.cca import OnePlusOneCCA
 from wbopt.optim.cca_al import CCAThenAL
+from wbopt.optim.cca_al_sqp import CCAThenALThenSQP
 from wbopt.optim.cca_gp import SurrogateScreenedCCA
 from wbopt.optim.cmaes_death import CMAESDeathPenalty
 from wbopt.optim.cmaes_penalty import CMAESAdaptivePenalty, CMAESVanillaPenalty
@@ -40,6 +41,7 @@ REGISTRY.register("bootstrap_cca", BootstrapCCA, halfspace_tolerance=1e-6)
 REGISTRY.register("cobyqa", COBYQABaseline, deterministic=True, halfspace_tolerance=1e-6)
 REGISTRY.register("cca_al", CCAThenAL, halfspace_tolerance=1e-6)
 REGISTRY.register("pycma_al_ipop", PycmaALIPOP, halfspace_tolerance=1e-6)
+REGISTRY.register("cca_al_sqp", CCAThenALThenSQP, halfspace_tolerance=1e-6)
 # Model-based: GPs updated every evaluation, so the tests give them 150, not 3000, evaluations
 # (measured on the half-space sphere at 150, seeds 1-5: cbo f − f* ≤ 0.020, bocma ≤ 0.67, cca_gp ≤ 0.94).
 REGISTRY.register("cbo", ConstrainedBO, halfspace_tolerance=0.03, model_based=True)
@@ -50,6 +52,6 @@ REGISTRY.register("optuna_gp", OptunaGP, halfspace_tolerance=0.03, model_based=T
 REGISTRY.register("scbo", SCBO, halfspace_tolerance=0.03, model_based=True)
 REGISTRY.register("handtuned", SingleEvaluation, baseline=True, deterministic=True)
 
-__all__ = ["REGISTRY", "BOCMA", "BootstrapCCA", "CCAThenAL", "COBYQABaseline", "ConstrainedBO", "Stage", "Stages", "OptimizerEntry", "OptimizerRegistry", "CMAESAdaptivePenalty", "CMAESDeathPenalty", "CMAESVanillaPenalty", "MinimizeResult",
+__all__ = ["REGISTRY", "BOCMA", "BootstrapCCA", "CCAThenAL", "CCAThenALThenSQP", "COBYQABaseline", "ConstrainedBO", "Stage", "Stages", "OptimizerEntry", "OptimizerRegistry", "CMAESAdaptivePenalty", "CMAESDeathPenalty", "CMAESVanillaPenalty", "MinimizeResult",
            "OnePlusOneCCA", "OnePlusOneCMA", "OptimResult", "OptunaGP", "Optimizer", "PycmaALIPOP", "PycmaAugmentedLagrangian",
            "Restarts", "SCBO", "SLSQPBaseline", "SingleEvaluation", "SurrogateScreenedCCA", "derive_seed", "minimize"]

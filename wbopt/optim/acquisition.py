@@ -58,6 +58,25 @@ def log_eci(mu, sd, best, mu_g, sd_g, xi: float = 0.0):
     return log_pf(mu_g, sd_g) + log_ei(mu, sd, best, xi)
 
 
+def log_pf_with_gradient(mu_g, sd_g, dmu_g, dsd_g) -> tuple[float, np.ndarray]:
+    """log PF at one point (constraint means and deviations (m,)) and its gradient from theirs (n, m)."""
+    t = -mu_g / sd_g
+    dt = (-dmu_g - t * dsd_g) / sd_g
+    return float(log_ndtr(t).sum()), dt @ np.exp(-0.5 * t**2 - LOG_SQRT_2PI - log_ndtr(t))  # (log Φ)' = φ/Φ
+
+
+def log_eci_with_gradient(prediction, best: float, xi: float = 0.0) -> tuple[float, np.ndarray]:
+    """log ECI at one point and its gradient, from `Surrogate.predict_with_gradient`'s
+    (μ, σ, μ_g, σ_g, dμ, dσ, dμ_g, dσ_g): log EI = log σ + log h(z), z = (best − ξ − μ)/σ,
+    (log h)' = Φ/h; plus log PF's."""
+    mu, sd, mu_g, sd_g, dmu, dsd, dmu_g, dsd_g = prediction
+    z = (best - xi - mu) / sd
+    log_h_z = log_h(np.array([z]))[0]
+    dz = (-dmu - z * dsd) / sd
+    pf, dpf = log_pf_with_gradient(mu_g, sd_g, dmu_g, dsd_g)
+    return pf + np.log(sd) + log_h_z, dpf + dsd / sd + np.exp(log_ndtr(z) - log_h_z) * dz
+
+
 def log_cv(sd, mu_g, sd_g):
     return log_pf(mu_g, sd_g) + np.log(sd)
 
@@ -97,9 +116,13 @@ def particle_region(lower, upper, x, A, sigma: float, box_scale: float = 1.0) ->
 
 
 def maximize(log_acq, region: Region, rng: np.random.Generator, n_sobol: int = 512, n_polish: int = 3,
-             maxiter: int = 30) -> np.ndarray:
-    """argmax of `log_acq` (a function of points (q, n) → (q,)) over `region`."""
+             maxiter: int = 30, with_gradient=None) -> np.ndarray:
+    """argmax of `log_acq` (a function of points (q, n) → (q,)) over `region`. `with_gradient`
+    (x (n,) ↦ (value, d value/dx)), where given, polishes with the analytic gradient instead
+    of forward differences (only over the box: a rotated region's clipping is not differentiated)."""
     n = region.u_lower.size
+    if with_gradient is not None and region.center is not None:
+        raise ValueError("an analytic gradient is only taken over the box, not a rotated region")
     sobol = qmc.Sobol(n, scramble=True, seed=rng)
     U = qmc.scale(sobol.random_base2(int(np.ceil(np.log2(max(n_sobol, 2))))), region.u_lower, region.u_upper)
     values = log_acq(region.to_x(U))
@@ -108,6 +131,12 @@ def maximize(log_acq, region: Region, rng: np.random.Generator, n_sobol: int = 5
     best_u, best_v = U[order[0]], values[order[0]]
     bounds = list(zip(region.u_lower, region.u_upper))
     step = 1e-6 * np.maximum(region.u_upper - region.u_lower, 1e-12)
+
+    def analytic(u):  # the box: x = u inside the bounds L-BFGS-B keeps
+        v, dv = with_gradient(region.to_x(u)[0])
+        if not (np.isfinite(v) and np.all(np.isfinite(dv))):
+            return np.inf, np.zeros(n)
+        return -float(v), -np.asarray(dv, float)
 
     def value_and_gradient(u):  # forward differences, all n + 1 points in one batch of predictions
         P = np.vstack([u, u + np.diag(step)])
@@ -119,7 +148,7 @@ def maximize(log_acq, region: Region, rng: np.random.Generator, n_sobol: int = 5
     for i in order:
         if not np.isfinite(values[i]):
             break
-        res = scipy_minimize(value_and_gradient, U[i], jac=True, method="L-BFGS-B", bounds=bounds,
+        res = scipy_minimize(analytic if with_gradient is not None else value_and_gradient, U[i], jac=True, method="L-BFGS-B", bounds=bounds,
                              options={"maxiter": maxiter})
         if np.isfinite(res.fun) and -res.fun > best_v:
             best_u, best_v = res.x, -res.fun

@@ -8,9 +8,16 @@ feasible point (its least violating one while none is feasible) and its current 
 (σ·rms of A's rows, relative to the box width) to `pycma_al` for the rest. The best feasible
 point over both stages is the result (the base class keeps it), so no infeasible result is
 reported; the AL's mean, and with it the incumbent the tables log, may leave the feasible
-region, as pycma_al's does. The table's `stage` is 0 (cca) or 1 (AL). The budget counts
+region, as pycma_al's does. The table's `stage` is 0 (cca), 1 (AL) or 2 (polish). The budget counts
 candidates; under COCO's call count (f and g) cca's share costs up to twice as many calls.
 With `al_ipop` the second stage is `pycma_al_ipop` (IPOP restarts from the run's σ0).
+
+With `polish_below`, an SLSQP polish (stage 2) starts from the best feasible point once the
+AL's largest standard deviation falls below that fraction of the box width: the ES has found
+its basin, and a quasi-Newton step on finite differences gets the last digits on a smooth
+problem far sooner than the ES's linear convergence. It runs until SLSQP converges or stops
+moving (SLSQP's `margin` keeps its converged point feasible), then the AL resumes where it
+was paused, with the budget left (one polish per run).
 """
 
 from __future__ import annotations
@@ -22,14 +29,22 @@ from wbopt.optim.base import Delegating, derive_seed
 from wbopt.optim.cca import OnePlusOneCCA
 from wbopt.optim.pycma_al import PycmaAugmentedLagrangian
 from wbopt.optim.pycma_al_ipop import PycmaALIPOP
+from wbopt.optim.slsqp import SLSQPBaseline
 
 
 class CCAThenAL(Delegating):
     """`cca` for ⌊cca_fraction · budget⌋ evaluations (at least 1), then `pycma_al` from its best."""
 
     def __init__(self, dimension, x0, sigma0: float, bounds, seed, budget, cca_fraction: float = 0.05,
-                 popsize: int | None = None, al_ipop: bool = False):
+                 popsize: int | None = None, al_ipop: bool = False, polish_below: float | None = None,
+                 polish_margin: float = 1e-9):
         super().__init__(dimension, x0, sigma0, bounds, seed, budget)
+        if polish_below is not None and (isinstance(polish_below, bool) or not isinstance(polish_below, (int, float))
+                                         or not 0 < polish_below < 1):
+            raise ConfigError("optimizer.make.polish_below", polish_below, "must be in (0, 1) (fraction of the box width) or null")
+        self.polish_below, self.polish_margin = polish_below, float(polish_margin)
+        self.al = None  # the AL while a polish runs
+        self.polishes = 0
         if isinstance(cca_fraction, bool) or not (isinstance(cca_fraction, (int, float)) and 0 < cca_fraction < 1):
             raise ConfigError("optimizer.make.cca_fraction", cca_fraction, "must be in (0, 1) (share of the budget)")
         if not isinstance(al_ipop, bool):
@@ -57,11 +72,37 @@ class CCAThenAL(Delegating):
                         self.budget - self.evaluations, popsize=self.popsize, **kw)
         self.index = 1
 
+    def al_spread(self) -> float:
+        """The AL's largest standard deviation as a fraction of the box width (inf before the AL)."""
+        if self.index != 1:
+            return np.inf
+        al = self.inner.inner if self.al_ipop else self.inner  # al_ipop: its current restart
+        return float(np.max(np.asarray(al.es.stds) / self.width))
+
+    def _polish(self) -> None:
+        self.al = self.inner
+        self.inner = SLSQPBaseline(self.n, self._best_x, self.sigma0, (self.lower, self.upper),
+                                   derive_seed(self.seed, "polish"), self.budget - self.evaluations,
+                                   margin=self.polish_margin)
+        self.index, self.polishes = 2, self.polishes + 1
+
     def ask(self) -> np.ndarray:
         if self.index == 0 and self.inner.stop() and self.evaluations < self.budget:
             self._switch()
+        if self.index == 2 and self.inner.stop():  # the polish converged: the AL goes on
+            self.inner.close()
+            self.inner, self.al, self.index = self.al, None, 1
+        elif (self.polish_below is not None and self.polishes == 0 and self._best_x is not None
+              and self.al_spread() < self.polish_below):
+            self._polish()
         return self._ask_inner()
+
+    def close(self) -> None:
+        if self.al is not None:
+            self.al.close()
+        self.inner.close()
 
     @property
     def stage(self) -> int:
+        """0 cca, 1 the AL, 2 the SLSQP polish."""
         return self.index

@@ -15,7 +15,7 @@ without breaking the fit.
 from __future__ import annotations
 
 import numpy as np
-from scipy.linalg import cho_solve, cholesky, solve_triangular
+from scipy.linalg import cho_solve, cholesky, lapack, solve_triangular
 from scipy.optimize import minimize as scipy_minimize
 
 SQRT5 = np.sqrt(5.0)
@@ -30,6 +30,14 @@ def matern52(X1: np.ndarray, X2: np.ndarray, lengths: np.ndarray, signal: float)
     D = (X1[:, None, :] - X2[None, :, :]) / lengths
     r = np.sqrt(np.maximum(np.einsum("ijk,ijk->ij", D, D), 0.0))
     return signal * (1 + SQRT5 * r + 5.0 / 3.0 * r**2) * np.exp(-SQRT5 * r)
+
+
+def _inverse_from_cholesky(L: np.ndarray) -> np.ndarray:
+    """K⁻¹ from K's lower Cholesky factor (LAPACK potri: half the work of solving against I)."""
+    inv, info = lapack.dpotri(L, lower=1)
+    if info != 0:
+        raise np.linalg.LinAlgError(f"potri failed ({info})")
+    return np.tril(inv) + np.tril(inv, -1).T
 
 
 def finite_columns(Y: np.ndarray) -> np.ndarray:
@@ -78,21 +86,20 @@ class GaussianProcess:
         Y = self.Ys
         k, p = Y.shape
         lengths, signal, noise = np.exp(theta[:-2]), np.exp(theta[-2]), np.exp(theta[-1])
-        D2 = self._sq / lengths**2  # (k, k, n): Δ_d²/ℓ_d²
-        r = np.sqrt(D2.sum(axis=2))
+        r = np.sqrt(np.maximum(self._sq @ lengths**-2, 0.0)).reshape(k, k)  # one BLAS product, no (k, k, n) array
         K = signal * (1 + SQRT5 * r + 5.0 / 3.0 * r**2) * np.exp(-SQRT5 * r) + noise * np.eye(k)
         try:
-            L = cholesky(K, lower=True)
+            L = cholesky(K, lower=True, check_finite=False)
         except np.linalg.LinAlgError:
             return (-np.inf, np.zeros_like(theta)) if gradient else -np.inf
-        alpha = cho_solve((L, True), Y)
+        alpha = cho_solve((L, True), Y, check_finite=False)
         value = -0.5 * np.sum(Y * alpha) - p * np.sum(np.log(np.diag(L))) - 0.5 * k * p * np.log(2 * np.pi)
         if not gradient:
             return value
-        W = alpha @ alpha.T - p * cho_solve((L, True), np.eye(k))  # dlogp/dθ = ½ tr(W dK/dθ)
+        W = alpha @ alpha.T - p * _inverse_from_cholesky(L)  # dlogp/dθ = ½ tr(W dK/dθ)
         common = signal * 5.0 / 3.0 * (1 + SQRT5 * r) * np.exp(-SQRT5 * r)  # dk/dlogℓ_d = common·Δ_d²/ℓ_d²
         grad = np.empty_like(theta)
-        grad[:-2] = 0.5 * np.einsum("ij,ijd->d", W * common, D2)
+        grad[:-2] = 0.5 * ((W * common).reshape(-1) @ self._sq) / lengths**2
         grad[-2] = 0.5 * np.sum(W * (K - noise * np.eye(k)))
         grad[-1] = 0.5 * noise * np.trace(W)
         return value, grad
@@ -109,7 +116,8 @@ class GaussianProcess:
             self.scale = np.sqrt(np.mean((Y - self.mean) ** 2, axis=0))
         self.scale[self.scale <= 1e-12] = 1.0
         self.U, self.Ys = self.unit(self.X), (Y - self.mean) / self.scale
-        self._sq = (self.U[:, None, :] - self.U[None, :, :]) ** 2  # squared differences, for the likelihood
+        # squared differences (k², n), for the likelihood
+        self._sq = ((self.U[:, None, :] - self.U[None, :, :]) ** 2).reshape(-1, self.U.shape[1])
         if optimize and len(self.X) > 1:
             self.theta = self._fit_hyperparameters()
         self._factor()
@@ -149,7 +157,8 @@ class GaussianProcess:
         return best_theta
 
     def _factor(self) -> None:
-        K = matern52(self.U, self.U, self.lengths, self.signal)
+        r = np.sqrt(np.maximum(self._sq @ self.lengths**-2, 0.0)).reshape(len(self.U), len(self.U))
+        K = self.signal * (1 + SQRT5 * r + 5.0 / 3.0 * r**2) * np.exp(-SQRT5 * r)  # matern52(U, U), from the stored Δ²
         jitter = self.noise
         for _ in range(8):  # a nearly singular K (duplicate points) gets more jitter, not a crash
             try:
@@ -167,3 +176,23 @@ class GaussianProcess:
         V = solve_triangular(self.L, Kq.T, lower=True)
         var = np.maximum(self.signal - np.einsum("ij,ij->j", V, V), 1e-12)
         return mu * self.scale + self.mean, np.sqrt(var)[:, None] * self.scale
+
+    def predict_with_gradient(self, x) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+        """At one point x (n,): means and standard deviations (p,), then their gradients in x (n, p)
+        (for the acquisition maximizer: one kernel row instead of n + 1 for finite differences)."""
+        diff = self.unit(x)[0] - self.U  # (k, n), unit-box units
+        scaled = diff / self.lengths**2
+        r = np.sqrt(np.maximum(np.einsum("ij,ij->i", diff, scaled), 0.0))
+        decay = np.exp(-SQRT5 * r)
+        k = self.signal * (1 + SQRT5 * r + 5.0 / 3.0 * r**2) * decay
+        dk = (-5.0 / 3.0 * self.signal * (1 + SQRT5 * r) * decay)[:, None] * scaled / self.width  # dk/dx (k, n)
+        v = solve_triangular(self.L, k, lower=True, check_finite=False)  # as in predict: var = s − ‖L⁻¹k‖²
+        w = solve_triangular(self.L, v, lower=True, trans="T", check_finite=False)  # K⁻¹k
+        var = self.signal - float(v @ v)
+        dvar = -2.0 * (dk.T @ w)
+        if var < 1e-12:  # clamped as in predict: flat there
+            var, dvar = 1e-12, np.zeros_like(dvar)
+        sd = np.sqrt(var)
+        mu = k @ self.alpha
+        return (mu * self.scale + self.mean, sd * self.scale,
+                (dk.T @ self.alpha) * self.scale, (dvar / (2 * sd))[:, None] * self.scale)

@@ -95,6 +95,17 @@ class Surrogate:
             mu_g = sd_g = np.zeros((len(np.atleast_2d(Xq)), 0))
         return mu[:, 0], sd[:, 0], mu_g, sd_g
 
+    def predict_with_gradient(self, x):
+        """The global models at one point x (n,): (μ_f, σ_f) scalars, (μ_g, σ_g) (m',), then
+        their gradients in x: (n,) for the cost, (n, m') for the constraints."""
+        mu, sd, dmu, dsd = self.f_model.predict_with_gradient(x)
+        if self.columns.size:
+            mu_g, sd_g, dmu_g, dsd_g = self.g_model.predict_with_gradient(x)
+        else:
+            mu_g = sd_g = np.zeros(0)
+            dmu_g = dsd_g = np.zeros((self.lower.size, 0))
+        return float(mu[0]), float(sd[0]), mu_g, sd_g, dmu[:, 0], dsd[:, 0], dmu_g, dsd_g
+
     def near(self, center, radius: float, min_points: int) -> np.ndarray:
         """Indices of the points within `radius` of `center` (Eq. 3.86), at least the nearest `min_points`."""
         d = np.linalg.norm(self.X - center, axis=1)
