@@ -25,6 +25,10 @@ for tol in TOL.values():
 # 4.2e-4 (the AL's own 3.5e-4 there: its last 2850 evaluations are the AL's)
 for problem, cca_al in [("tr2", 1e-9), ("g06", 1e-9), ("hb", 1e-9), ("schwefel240", 5e-3)]:
     TOL[problem]["cca_al"] = cca_al
+# cca_al_sqp, seed 1: cca_al's values on tr2, g06 and hb (the polish adds nothing there), schwefel240 2.2e-13 (the
+# polish finishes what the AL approaches linearly: cca_al 4.2e-4)
+for problem in TOL:
+    TOL[problem]["cca_al_sqp"] = 1e-9
 # pycma_al_ipop, seed 1: tr2 5.4e-13 (it restarts there once the AL's best stops improving by 1e-12 relative; the
 # AL alone goes on to 4e-15), g06 1.4e-13 and schwefel240 3.5e-4 (no restart: pycma_al's own), hb 8.8e-11
 for problem, ipop in [("tr2", 1e-9), ("g06", 1e-9), ("hb", 1e-9), ("schwefel240", 5e-3)]:
