@@ -91,6 +91,7 @@ def test_the_polish_starts_from_the_best_feasible_point_once_the_al_is_narrow_an
         best, stage, inner = opt.result.x, opt.stage, opt.inner  # result.x: a new array on each improvement
         spread = opt.al_spread()
         X = opt.ask()
+        assert len(X) > 0  # a polish that finished while asked hands over in the same ask, no empty batch
         if opt.stage == 2 and stage == 1:  # the polish started in this ask
             assert isinstance(opt.inner, SLSQPBaseline) and spread < 1e-3 <= spread_before
             np.testing.assert_array_equal(opt.inner.x0, best)

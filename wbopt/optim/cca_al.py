@@ -89,12 +89,16 @@ class CCAThenAL(Delegating):
     def ask(self) -> np.ndarray:
         if self.index == 0 and self.inner.stop() and self.evaluations < self.budget:
             self._switch()
-        if self.index == 2 and self.inner.stop():  # the polish converged: the AL goes on
+        if (self.index == 1 and self.polish_below is not None and self.polishes == 0 and self._best_x is not None
+                and self.al_spread() < self.polish_below):
+            self._polish()
+        if self.index == 2:
+            # SLSQP's thread may finish while asked (an empty batch): the AL goes on in this same ask
+            X = self._ask_inner() if not self.inner.stop() else np.empty((0, self.n))
+            if len(X):
+                return X
             self.inner.close()
             self.inner, self.al, self.index = self.al, None, 1
-        elif (self.polish_below is not None and self.polishes == 0 and self._best_x is not None
-              and self.al_spread() < self.polish_below):
-            self._polish()
         return self._ask_inner()
 
     def close(self) -> None:
