@@ -227,6 +227,27 @@ def test_cbo_reaches_the_constrained_optimum_and_shares_its_design_with_bocma():
     np.testing.assert_array_equal(opt.ask()[0], p.x0)  # use_x0: the design starts at x0
 
 
+def test_cbo_with_the_exact_gradient_reaches_the_optimum_and_the_option_is_checked():
+    p = PROBLEMS["tr2"]
+    res = minimize(p, p.x0, method="cbo", budget=40, seed=2, bounds=(p.lower, p.upper), analytic_gradient=True)
+    assert res.feasible and res.f - p.f_star < 1e-2
+    with pytest.raises(ConfigError, match=r"^optimizer.make.analytic_gradient='yes': must be true or false$"):
+        ConstrainedBO(2, p.x0, 0.1, (p.lower, p.upper), 1, 10, analytic_gradient="yes")
+
+
+def test_predictions_with_gradient_without_modelled_constraints_have_empty_constraint_columns():
+    from wbopt.optim.surrogate import Surrogate
+
+    X, y, _ = data(k=12)
+    s = Surrogate([-2.0] * 3, [3.0] * 3)
+    s.add(X, y, -np.ones((12, 2)))  # never violated: no constraint is modelled
+    s.update()
+    mu, sd, mu_g, sd_g, dmu, dsd, dmu_g, dsd_g = s.predict_with_gradient(X[0] + 0.1)
+    assert mu_g.shape == sd_g.shape == (0,) and dmu_g.shape == dsd_g.shape == (3, 0) and dmu.shape == (3,)
+    value, grad = log_pf_with_gradient(mu_g, sd_g, dmu_g, dsd_g)
+    assert value == 0.0 and grad.tolist() == [0.0, 0.0, 0.0]
+
+
 def test_model_based_methods_refuse_an_unbounded_box():
     with pytest.raises(ConfigError, match=r"^optimizer.bounds='unbounded': a model-based method needs finite"):
         ConstrainedBO(2, np.zeros(2), 0.1, None, 1, 10)
@@ -428,7 +449,7 @@ def test_cca_gp_with_a_held_eci_step_rolls_out_nothing_the_models_call_unlikely_
     assert below == capped  # a rollout below the screen only where every draw was screened out
     assert opt.eci_steps > 0 and infeasible <= 8  # measured: 6 (the default settings: 12)
     # from 9.4e-2 at x0; measured 1.1e-4 (6.6e-5 before the GP's round-off changed; seeds 2-5: 1.5e-6 to 3.9e-5)
-    assert (opt.result.cost - p.f_star) / abs(p.f_star) < 1e-3
+    assert (opt.result.cost - p.f_star) / abs(p.f_star) < 3e-4
 
 
 def test_bocma_held_to_the_screen_spends_few_infeasible_evaluations_and_still_reaches_hb():

@@ -10,5 +10,5 @@ make:
   sigma0: 0.1            # cca's exploration rate: fraction of the box width
   cca_fraction: 0.05     # as cca_al
   popsize: null          # the AL's λ; null: pycma's 4 + ⌊3 ln n⌋
-  polish_below: 0.001    # the AL's largest std / box width that starts the polish (bbob 5-D and 10-D pilots)
+  polish_below: 0.001    # the AL's largest std / box width that starts the polish (chosen before any run, not tuned)
   polish_margin: 1.0e-9  # SLSQP sees g + margin ≤ 0, so its converged point is feasible

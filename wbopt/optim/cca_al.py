@@ -17,7 +17,8 @@ AL's largest standard deviation falls below that fraction of the box width: the 
 its basin, and a quasi-Newton step on finite differences gets the last digits on a smooth
 problem far sooner than the ES's linear convergence. It runs until SLSQP converges or stops
 moving (SLSQP's `margin` keeps its converged point feasible), then the AL resumes where it
-was paused, with the budget left (one polish per run).
+was paused, with the budget left (one polish per run). With `al_ipop` the polish starts from
+the run's best feasible point, which may lie outside the current restart's basin.
 """
 
 from __future__ import annotations
@@ -42,6 +43,8 @@ class CCAThenAL(Delegating):
         if polish_below is not None and (isinstance(polish_below, bool) or not isinstance(polish_below, (int, float))
                                          or not 0 < polish_below < 1):
             raise ConfigError("optimizer.make.polish_below", polish_below, "must be in (0, 1) (fraction of the box width) or null")
+        if isinstance(polish_margin, bool) or not isinstance(polish_margin, (int, float)) or not 0 <= polish_margin < np.inf:
+            raise ConfigError("optimizer.make.polish_margin", polish_margin, "must be a finite number >= 0")
         self.polish_below, self.polish_margin = polish_below, float(polish_margin)
         self.al = None  # the AL while a polish runs
         self.polishes = 0
