@@ -145,11 +145,11 @@ def maximize(log_acq, region: Region, rng: np.random.Generator, n_sobol: int = 5
             return np.inf, np.zeros(n)
         return -float(v[0]), -(v[1:] - v[0]) / step
 
+    polished = analytic if with_gradient is not None else value_and_gradient
     for i in order:
         if not np.isfinite(values[i]):
             break
-        res = scipy_minimize(analytic if with_gradient is not None else value_and_gradient, U[i], jac=True, method="L-BFGS-B", bounds=bounds,
-                             options={"maxiter": maxiter})
+        res = scipy_minimize(polished, U[i], jac=True, method="L-BFGS-B", bounds=bounds, options={"maxiter": maxiter})
         if np.isfinite(res.fun) and -res.fun > best_v:
             best_u, best_v = res.x, -res.fun
     return region.to_x(best_u)[0]

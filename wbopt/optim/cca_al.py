@@ -33,6 +33,10 @@ from wbopt.optim.pycma_al_ipop import PycmaALIPOP
 from wbopt.optim.slsqp import SLSQPBaseline
 
 
+def _is_number(value) -> bool:
+    return isinstance(value, (int, float)) and not isinstance(value, bool)
+
+
 class CCAThenAL(Delegating):
     """`cca` for ⌊cca_fraction · budget⌋ evaluations (at least 1), then `pycma_al` from its best."""
 
@@ -40,15 +44,15 @@ class CCAThenAL(Delegating):
                  popsize: int | None = None, al_ipop: bool = False, polish_below: float | None = None,
                  polish_margin: float = 1e-9):
         super().__init__(dimension, x0, sigma0, bounds, seed, budget)
-        if polish_below is not None and (isinstance(polish_below, bool) or not isinstance(polish_below, (int, float))
-                                         or not 0 < polish_below < 1):
-            raise ConfigError("optimizer.make.polish_below", polish_below, "must be in (0, 1) (fraction of the box width) or null")
-        if isinstance(polish_margin, bool) or not isinstance(polish_margin, (int, float)) or not 0 <= polish_margin < np.inf:
+        if polish_below is not None and not (_is_number(polish_below) and 0 < polish_below < 1):
+            raise ConfigError("optimizer.make.polish_below", polish_below,
+                              "must be in (0, 1) (fraction of the box width) or null")
+        if not (_is_number(polish_margin) and 0 <= polish_margin < np.inf):
             raise ConfigError("optimizer.make.polish_margin", polish_margin, "must be a finite number >= 0")
         self.polish_below, self.polish_margin = polish_below, float(polish_margin)
         self.al = None  # the AL while a polish runs
         self.polishes = 0
-        if isinstance(cca_fraction, bool) or not (isinstance(cca_fraction, (int, float)) and 0 < cca_fraction < 1):
+        if not (_is_number(cca_fraction) and 0 < cca_fraction < 1):
             raise ConfigError("optimizer.make.cca_fraction", cca_fraction, "must be in (0, 1) (share of the budget)")
         if not isinstance(al_ipop, bool):
             raise ConfigError("optimizer.make.al_ipop", al_ipop, "must be true or false")

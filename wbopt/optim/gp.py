@@ -25,11 +25,15 @@ SIGNAL_BOUNDS = (np.log(1e-2), np.log(1e2))
 NOISE_BOUNDS = (np.log(1e-8), np.log(1e-1))
 
 
-def matern52(X1: np.ndarray, X2: np.ndarray, lengths: np.ndarray, signal: float) -> np.ndarray:
-    """k(x, x') = s (1 + √5 r + 5r²/3) exp(−√5 r), r the length-scaled distance."""
-    D = (X1[:, None, :] - X2[None, :, :]) / lengths
-    r = np.sqrt(np.maximum(np.einsum("ijk,ijk->ij", D, D), 0.0))
+def matern52_of_distance(r: np.ndarray, signal: float) -> np.ndarray:
+    """k = s (1 + √5 r + 5r²/3) exp(−√5 r), r the length-scaled distance."""
     return signal * (1 + SQRT5 * r + 5.0 / 3.0 * r**2) * np.exp(-SQRT5 * r)
+
+
+def matern52(X1: np.ndarray, X2: np.ndarray, lengths: np.ndarray, signal: float) -> np.ndarray:
+    """k(x, x') between the rows of X1 and X2 (unit-box units)."""
+    D = (X1[:, None, :] - X2[None, :, :]) / lengths
+    return matern52_of_distance(np.sqrt(np.maximum(np.einsum("ijk,ijk->ij", D, D), 0.0)), signal)
 
 
 def _inverse_from_cholesky(L: np.ndarray) -> np.ndarray:
@@ -86,8 +90,8 @@ class GaussianProcess:
         Y = self.Ys
         k, p = Y.shape
         lengths, signal, noise = np.exp(theta[:-2]), np.exp(theta[-2]), np.exp(theta[-1])
-        r = np.sqrt(np.maximum(self._sq @ lengths**-2, 0.0)).reshape(k, k)  # one BLAS product, no (k, k, n) array
-        K = signal * (1 + SQRT5 * r + 5.0 / 3.0 * r**2) * np.exp(-SQRT5 * r) + noise * np.eye(k)
+        r = self._distances(lengths)
+        K = matern52_of_distance(r, signal) + noise * np.eye(k)
         try:
             L = cholesky(K, lower=True, check_finite=False)
         except np.linalg.LinAlgError:
@@ -156,9 +160,14 @@ class GaussianProcess:
                 best_theta, best = res.x, res.fun
         return best_theta
 
+    def _distances(self, lengths: np.ndarray) -> np.ndarray:
+        """Length-scaled distances between the data points (k, k), from the stored Δ²: one BLAS
+        product, no (k, k, n) array."""
+        k = len(self.U)
+        return np.sqrt(np.maximum(self._sq @ lengths**-2, 0.0)).reshape(k, k)
+
     def _factor(self) -> None:
-        r = np.sqrt(np.maximum(self._sq @ self.lengths**-2, 0.0)).reshape(len(self.U), len(self.U))
-        K = self.signal * (1 + SQRT5 * r + 5.0 / 3.0 * r**2) * np.exp(-SQRT5 * r)  # matern52(U, U), from the stored Δ²
+        K = matern52_of_distance(self._distances(self.lengths), self.signal)
         jitter = self.noise
         for _ in range(8):  # a nearly singular K (duplicate points) gets more jitter, not a crash
             try:
@@ -183,9 +192,9 @@ class GaussianProcess:
         diff = self.unit(x)[0] - self.U  # (k, n), unit-box units
         scaled = diff / self.lengths**2
         r = np.sqrt(np.maximum(np.einsum("ij,ij->i", diff, scaled), 0.0))
-        decay = np.exp(-SQRT5 * r)
-        k = self.signal * (1 + SQRT5 * r + 5.0 / 3.0 * r**2) * decay
-        dk = (-5.0 / 3.0 * self.signal * (1 + SQRT5 * r) * decay)[:, None] * scaled / self.width  # dk/dx (k, n)
+        k = matern52_of_distance(r, self.signal)
+        dk_dr_over_r = -5.0 / 3.0 * self.signal * (1 + SQRT5 * r) * np.exp(-SQRT5 * r)
+        dk = dk_dr_over_r[:, None] * scaled / self.width  # dk/dx (k, n)
         v = solve_triangular(self.L, k, lower=True, check_finite=False)  # as in predict: var = s − ‖L⁻¹k‖²
         w = solve_triangular(self.L, v, lower=True, trans="T", check_finite=False)  # K⁻¹k
         var = self.signal - float(v @ v)
