@@ -17,6 +17,7 @@ from wbopt.optim.pycma_al import PycmaAugmentedLagrangian
 from wbopt.optim.pycma_al_ipop import PycmaALIPOP
 from wbopt.optim.restarts import Restarts
 from wbopt.optim.scbo import SCBO
+from wbopt.optim.scbo_gp import SCBOOnGP
 from wbopt.optim.slsqp import SLSQPBaseline
 from wbopt.optim.single_evaluation import SingleEvaluation
 from wbopt.optim.stages import Stage, Stages
@@ -47,6 +48,7 @@ REGISTRY.register("cca_al_sqp", CCAThenALThenSQP, halfspace_tolerance=1e-6)
 REGISTRY.register("cbo", ConstrainedBO, halfspace_tolerance=0.03, model_based=True)
 REGISTRY.register("bocma", BOCMA, halfspace_tolerance=1.0, model_based=True)
 REGISTRY.register("cca_gp", SurrogateScreenedCCA, halfspace_tolerance=1.5, model_based=True)
+REGISTRY.register("scbo_gp", SCBOOnGP, halfspace_tolerance=0.03, model_based=True)
 # Optional (the bo extra): skipped by the tests where it is not installed (OptunaGP.missing()).
 REGISTRY.register("optuna_gp", OptunaGP, halfspace_tolerance=0.03, model_based=True)
 REGISTRY.register("scbo", SCBO, halfspace_tolerance=0.03, model_based=True)
@@ -54,4 +56,4 @@ REGISTRY.register("handtuned", SingleEvaluation, baseline=True, deterministic=Tr
 
 __all__ = ["REGISTRY", "BOCMA", "BootstrapCCA", "CCAThenAL", "CCAThenALThenSQP", "COBYQABaseline", "ConstrainedBO", "Stage", "Stages", "OptimizerEntry", "OptimizerRegistry", "CMAESAdaptivePenalty", "CMAESDeathPenalty", "CMAESVanillaPenalty", "MinimizeResult",
            "OnePlusOneCCA", "OnePlusOneCMA", "OptimResult", "OptunaGP", "Optimizer", "PycmaALIPOP", "PycmaAugmentedLagrangian",
-           "Restarts", "SCBO", "SLSQPBaseline", "SingleEvaluation", "SurrogateScreenedCCA", "derive_seed", "minimize"]
+           "Restarts", "SCBO", "SCBOOnGP", "SLSQPBaseline", "SingleEvaluation", "SurrogateScreenedCCA", "derive_seed", "minimize"]

@@ -36,6 +36,14 @@ def matern52(X1: np.ndarray, X2: np.ndarray, lengths: np.ndarray, signal: float)
     return matern52_of_distance(np.sqrt(np.maximum(np.einsum("ijk,ijk->ij", D, D), 0.0)), signal)
 
 
+def _scaled_distances(U1: np.ndarray, U2: np.ndarray, lengths: np.ndarray) -> np.ndarray:
+    """Length-scaled distances between the rows of U1 and U2 through ‖a‖² + ‖b‖² − 2a·b: no
+    (q, k, n) array, for a thousand candidates at once."""
+    A, B = U1 / lengths, U2 / lengths
+    sq = np.sum(A**2, axis=1)[:, None] + np.sum(B**2, axis=1)[None, :] - 2.0 * A @ B.T
+    return np.sqrt(np.maximum(sq, 0.0))
+
+
 def _inverse_from_cholesky(L: np.ndarray) -> np.ndarray:
     """K⁻¹ from K's lower Cholesky factor (LAPACK potri: half the work of solving against I)."""
     inv, info = lapack.dpotri(L, lower=1)
@@ -185,6 +193,26 @@ class GaussianProcess:
         V = solve_triangular(self.L, Kq.T, lower=True)
         var = np.maximum(self.signal - np.einsum("ij,ij->j", V, V), 1e-12)
         return mu * self.scale + self.mean, np.sqrt(var)[:, None] * self.scale
+
+    def draw(self, Xq, rng: np.random.Generator) -> np.ndarray:
+        """One joint posterior draw (q, p) of every output column at the rows of Xq, in the outputs'
+        units (Thompson sampling). The columns share the kernel, so one Cholesky of the posterior
+        covariance at Xq serves them all; each column gets its own standard normals."""
+        Uq = self.unit(Xq)
+        Kq = matern52_of_distance(_scaled_distances(Uq, self.U, self.lengths), self.signal)
+        V = solve_triangular(self.L, Kq.T, lower=True, check_finite=False)
+        cov = matern52_of_distance(_scaled_distances(Uq, Uq, self.lengths), self.signal) - V.T @ V
+        jitter = max(self.noise, 1e-10) * self.signal
+        for _ in range(8):  # near-duplicate candidates: more jitter, not a crash
+            try:
+                Lq = cholesky(cov + jitter * np.eye(len(cov)), lower=True, check_finite=False)
+                break
+            except np.linalg.LinAlgError:
+                jitter *= 10
+        else:
+            Lq = np.diag(np.sqrt(np.maximum(np.diag(cov), 0.0)))  # the marginals, independent
+        draws = Kq @ self.alpha + Lq @ rng.standard_normal((len(Uq), self.Ys.shape[1]))
+        return draws * self.scale + self.mean
 
     def predict_with_gradient(self, x) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
         """At one point x (n,): means and standard deviations (p,), then their gradients in x (n, p)

@@ -31,7 +31,7 @@ from wbopt.errors import ConfigError
 from wbopt.nonfinite import fill_non_finite, running_max
 from wbopt.optim.base import Optimizer, derive_seed
 from wbopt.optim.cbo import check_box, initial_design
-from wbopt.optim.trust_region import TrustRegion
+from wbopt.optim.trust_region import TrustRegion, beats, perturbed_candidates
 
 INSTALL = "needs the bo extra: pip install 'wbopt[bo]' (botorch with torch)"
 
@@ -85,11 +85,8 @@ class SCBO(Optimizer):
             self.region.update(self._improved(before))
 
     def _improved(self, before: int) -> bool:
-        """Whether the newest point beats the previous best (1e-3 relative on the cost, TuRBO's)."""
         g_old, g_new = np.maximum(self._G[before], 0).sum(), np.maximum(self._G[-1], 0).sum()
-        if g_new > 0:
-            return g_old > 0 and g_new < g_old
-        return g_old > 0 or self._cost[-1] < self._cost[before] - 1e-3 * abs(self._cost[before])
+        return beats(self._cost[-1], g_new, self._cost[before], g_old)
 
     # -- models -----------------------------------------------------------------------------
     def _models(self, torch):
@@ -134,11 +131,7 @@ class SCBO(Optimizer):
     def _candidates(self, torch, centre, lo, hi) -> np.ndarray:
         sobol = torch.quasirandom.SobolEngine(self.n, scramble=True, seed=derive_seed(self.seed, f"sobol{self._asks}"))
         pert = lo + (hi - lo) * sobol.draw(self.candidates, dtype=torch.double).numpy()
-        rng = np.random.default_rng(derive_seed(self.seed, f"mask{self._asks}"))
-        mask = rng.random((self.candidates, self.n)) <= min(20.0 / self.n, 1.0)
-        empty = np.flatnonzero(~mask.any(axis=1))  # every candidate changes at least one coordinate
-        mask[empty, rng.integers(0, self.n, size=empty.size)] = True
-        return np.where(mask, pert, centre)
+        return perturbed_candidates(centre, pert, np.random.default_rng(derive_seed(self.seed, f"mask{self._asks}")))
 
     def ask(self) -> np.ndarray:
         if self._design:

@@ -2,7 +2,9 @@
 
 Two GPs: one for the cost, one (one shared kernel, one Cholesky) for the constraint columns
 that were ever violated: a constraint never seen above 0 contributes P(g ≤ 0) ≈ 1 and would
-only dominate the shared kernel's fit (the robot problems have 30–80 mostly inactive ones).
+only dominate the shared kernel's fit (the robot problems have 30–80 mostly inactive ones);
+`constraint_columns: all` models every column that ever changed instead, so a constraint is predicted to approach
+its bound before its first violation.
 Hyperparameters are refitted every `refit_every` new points and kept in between; above
 `max_points` the models use the `max_points` points nearest to the incumbent, so one model
 update stays cheap however long the run. `constraint_mean`: "data" (each constraint's mean
@@ -18,12 +20,18 @@ from wbopt.errors import ConfigError
 from wbopt.optim.gp import GaussianProcess
 
 CONSTRAINT_MEANS = ("data", "boundary")
+CONSTRAINT_COLUMNS = ("violated", "all")
 
 
 class Surrogate:
-    def __init__(self, lower, upper, refit_every: int = 10, max_points: int = 300, constraint_mean: str = "data"):
+    def __init__(self, lower, upper, refit_every: int = 10, max_points: int = 300, constraint_mean: str = "data",
+                 constraint_columns: str = "violated"):
         if constraint_mean not in CONSTRAINT_MEANS:
             raise ConfigError("optimizer.make.constraint_mean", constraint_mean, f"expected one of {list(CONSTRAINT_MEANS)}")
+        if constraint_columns not in CONSTRAINT_COLUMNS:
+            raise ConfigError("optimizer.make.constraint_columns", constraint_columns,
+                              f"expected one of {list(CONSTRAINT_COLUMNS)}")
+        self.constraint_columns = constraint_columns
         self.lower, self.upper = np.asarray(lower, float), np.asarray(upper, float)
         self.refit_every, self.max_points = int(refit_every), int(max_points)
         self.X = np.zeros((0, self.lower.size))
@@ -75,7 +83,10 @@ class Surrogate:
         if refit:
             self._fitted_at = len(self.X)
         idx = self._subset()
-        self.columns = np.flatnonzero(np.any(self.G > 0, axis=0))
+        if self.constraint_columns == "all":  # a column that never changed tells nothing (a flag at 0)
+            self.columns = np.flatnonzero(np.any(self.G > 0, axis=0) | (np.ptp(self.G, axis=0) > 0))
+        else:
+            self.columns = np.flatnonzero(np.any(self.G > 0, axis=0))
         self.f_model.fit(self.X[idx], self.costs[idx, None], optimize=refit)
         if self.columns.size:
             self.g_model.fit(self.X[idx], self.G[np.ix_(idx, self.columns)], optimize=refit)
@@ -94,6 +105,13 @@ class Surrogate:
         else:
             mu_g = sd_g = np.zeros((len(np.atleast_2d(Xq)), 0))
         return mu[:, 0], sd[:, 0], mu_g, sd_g
+
+    def draw(self, Xq, rng: np.random.Generator) -> tuple[np.ndarray, np.ndarray]:
+        """One joint posterior draw of the global models at the rows of Xq (Thompson sampling):
+        costs (q,) and the modelled constraint columns (q, m')."""
+        f = self.f_model.draw(Xq, rng)[:, 0]
+        g = self.g_model.draw(Xq, rng) if self.columns.size else np.zeros((len(np.atleast_2d(Xq)), 0))
+        return f, g
 
     def predict_with_gradient(self, x):
         """The global models at one point x (n,): (μ_f, σ_f) scalars, (μ_g, σ_g) (m',), then

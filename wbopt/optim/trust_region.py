@@ -41,3 +41,21 @@ class TrustRegion:
         weights = weights / np.prod(weights) ** (1.0 / weights.size)
         half = weights * self.length / 2
         return np.clip(centre - half, 0.0, 1.0), np.clip(centre + half, 0.0, 1.0)
+
+
+def perturbed_candidates(centre: np.ndarray, points: np.ndarray, rng: np.random.Generator) -> np.ndarray:
+    """SCBO's candidates: each row of `points` (drawn in the region) replaces a random subset of the
+    centre's coordinates, each with probability min(20/n, 1), at least one per candidate."""
+    count, n = points.shape
+    mask = rng.random((count, n)) <= min(20.0 / n, 1.0)
+    empty = np.flatnonzero(~mask.any(axis=1))
+    mask[empty, rng.integers(0, n, size=empty.size)] = True
+    return np.where(mask, points, centre)
+
+
+def beats(cost: float, violation: float, best_cost: float, best_violation: float) -> bool:
+    """Whether a point (its cost, Σ max(0, g)) beats the best one before it: less violation while
+    either violates, else a cost lower by 1e-3 relative (TuRBO's)."""
+    if violation > 0:
+        return best_violation > 0 and violation < best_violation
+    return best_violation > 0 or cost < best_cost - 1e-3 * abs(best_cost)

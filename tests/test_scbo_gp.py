@@ -1,0 +1,149 @@
+"""optimizer=scbo_gp, SCBO on wbopt's own GPs: the joint posterior draw against the posterior
+computed directly, SCBO's candidates and improvement rule, the margin screen and its adaptive
+conformal step, known optima."""
+
+import numpy as np
+import pytest
+
+from tests.conftest import ask_tell
+from wbopt.errors import ConfigError
+from wbopt.optim import SCBOOnGP, minimize
+from wbopt.optim.gp import GaussianProcess, _scaled_distances, matern52
+from wbopt.optim.problems import PROBLEMS
+from wbopt.optim.trust_region import beats, perturbed_candidates
+
+
+def posterior_directly(gp, X, y, Xq):
+    """Mean and covariance at Xq by the textbook formulas (explicit inverse), in y's units."""
+    U, Uq = gp.unit(X), gp.unit(Xq)
+    K = matern52(U, U, gp.lengths, gp.signal) + gp.noise * np.eye(len(U))
+    Kq = matern52(Uq, U, gp.lengths, gp.signal)
+    Kqq = matern52(Uq, Uq, gp.lengths, gp.signal)
+    Kinv = np.linalg.inv(K)
+    m, s = y.mean(), y.std()
+    return m + s * Kq @ Kinv @ ((y - m) / s), s**2 * (Kqq - Kq @ Kinv @ Kq.T)
+
+
+def test_scaled_distances_equal_the_direct_ones():
+    rng = np.random.default_rng(1)
+    A, B, lengths = rng.random((7, 3)), rng.random((5, 3)), np.array([0.2, 1.0, 3.0])
+    direct = np.linalg.norm((A[:, None, :] - B[None, :, :]) / lengths, axis=2)
+    np.testing.assert_allclose(_scaled_distances(A, B, lengths), direct, rtol=1e-10, atol=1e-12)
+
+
+def test_the_joint_draw_has_the_posterior_mean_and_covariance():
+    rng = np.random.default_rng(2)
+    X = rng.uniform(0, 1, (8, 2))
+    y = np.sin(3 * X[:, 0]) + X[:, 1]
+    copies = 20000  # identical columns: each gets its own normals, so one call gives 20000 draws
+    gp = GaussianProcess(np.zeros(2), np.ones(2)).fit(X, np.repeat(y[:, None], copies, axis=1), optimize=False)
+    Xq = np.array([[0.5, 0.5], [0.55, 0.5], [0.9, 0.1], X[0]])
+    mean, cov = posterior_directly(gp, X, y, Xq)
+    draws = gp.draw(Xq, np.random.default_rng(3))  # (4, copies)
+    sd = np.sqrt(np.diag(cov))
+    np.testing.assert_allclose(draws.mean(axis=1), mean, atol=5 * sd.max() / np.sqrt(copies) + 1e-6)
+    np.testing.assert_allclose(np.cov(draws), cov, atol=0.05 * cov[:3, :3].max())
+    assert np.corrcoef(draws[:2])[0, 1] == pytest.approx(cov[0, 1] / (sd[0] * sd[1]), abs=0.02)  # near points agree
+    assert np.abs(draws[3] - y[0]).max() < 1e-2  # at a data point the draw is the datum (noise 1e-6)
+
+
+def test_perturbed_candidates_change_at_least_one_coordinate_and_keep_the_others():
+    rng = np.random.default_rng(4)
+    centre, points = np.zeros(40), np.ones((500, 40))
+    C = perturbed_candidates(centre, points, rng)
+    changed = C == 1
+    assert changed.any(axis=1).all() and np.all((C == 0) | changed)
+    assert changed.mean() == pytest.approx(0.5, abs=0.02)  # min(20/n, 1) with n = 40
+    assert np.array_equal(perturbed_candidates(np.zeros(5), np.ones((3, 5)), rng), np.ones((3, 5)))  # n ≤ 20: all
+
+
+@pytest.mark.parametrize("new,best,expected", [
+    ((1.0, 0.5), (2.0, 1.0), True),     # less violation while both violate
+    ((1.0, 1.5), (2.0, 1.0), False),
+    ((5.0, 0.0), (2.0, 1.0), True),     # the first feasible point beats any violating one
+    ((1.0, 0.1), (2.0, 0.0), False),    # a violating point never beats a feasible one
+    ((0.998, 0.0), (1.0, 0.0), True),   # 1e-3 relative (TuRBO's)
+    ((0.9995, 0.0), (1.0, 0.0), False),
+])
+def test_beats_is_turbos_improvement(new, best, expected):
+    assert beats(*new, *best) is expected
+
+
+def make(seed=1, budget=60, **kw):
+    p = PROBLEMS["tr2"]  # min ‖x‖² s.t. x1 + x2 ≥ 2: f* = 2 at (1, 1)
+    return p, SCBOOnGP(2, p.x0, 0.1, (p.lower, p.upper), seed, budget, **kw)
+
+
+def test_it_is_deterministic_at_a_seed_and_asks_inside_its_region():
+    runs = [ask_tell(make(seed)[1], make(seed)[0], 20) for seed in (3, 3, 4)]
+    np.testing.assert_array_equal(runs[0], runs[1])
+    assert not np.allclose(runs[0][5:], runs[2][5:])
+    p, opt = make(3)
+    ask_tell(opt, p, 5)  # the design
+    for _ in range(20):
+        x = opt.ask()[0]
+        s = opt.surrogate
+        centre = (s.X[s.incumbent()] - opt.lower) / (opt.upper - opt.lower)
+        lo, hi = opt.region.bounds(centre, s.f_model.lengths)
+        u = (x - opt.lower) / (opt.upper - opt.lower)
+        assert np.all(u >= lo - 1e-12) and np.all(u <= hi + 1e-12)
+        opt.tell(x[None, :], *map(lambda v: [v], p(x)))
+
+
+def test_the_screen_rolls_out_only_candidates_inside_the_margin():
+    p, opt = make(5, margin_sd=2.0, initial_points=1)
+    passed = 0
+    for _ in range(40):
+        before = opt.unscreened
+        x = opt.ask()
+        if opt.surrogate.columns.size and opt.unscreened == before and len(opt.surrogate.X) > 1:
+            assert opt._margin(x)[0] <= 0  # μ_j + 2σ_j ≤ 0 for every modelled constraint
+            passed += 1
+        f, g = p(x[0])
+        opt.tell(x, [f], [g])
+    assert passed >= 30  # the screen spoke for most asks, not only before the first violation
+
+
+def test_the_margin_takes_adaptive_conformal_steps():
+    p, opt = make(6, margin_sd=1.0, target_infeasible=0.1, margin_step=0.5, initial_points=1)
+    x = opt.ask()
+    opt.tell(x, [p(x[0])[0]], [p(x[0])[1]])  # the design: no step
+    assert opt.margin == 1.0
+    for feasible, expected in [(False, 1.45), (False, 1.9), (True, 1.85), (True, 1.8)]:
+        x = opt.ask()
+        opt.tell(x, [1.0], [[-1.0 if feasible else 1.0]])
+        assert opt.margin == pytest.approx(expected, abs=1e-12)
+    _, opt = make(6, margin_sd=0.02, target_infeasible=0.1, margin_step=0.5, initial_points=1)
+    x = opt.ask()
+    opt.tell(x, [1.0], [[-1.0]])
+    x = opt.ask()
+    opt.tell(x, [1.0], [[-1.0]])
+    assert opt.margin == 0.0  # never below 0
+
+
+def test_it_finds_hbs_optimum_and_the_screen_cuts_its_violations():
+    p = PROBLEMS["hb"]  # measured at seeds 1, 2, 150 evaluations: f − f* 5.5, 3.8 plain; 5.3, 2.5 screened
+    plain = minimize(p, p.x0, method="scbo_gp", budget=150, seed=1, bounds=(p.lower, p.upper))
+    safe = minimize(p, p.x0, method="scbo_gp", budget=150, seed=1, bounds=(p.lower, p.upper), margin_sd=1.0,
+                    target_infeasible=0.1, constraint_mean="boundary")
+    for res in (plain, safe):
+        assert res.feasible and 0 <= (res.f - p.f_star) / abs(p.f_star) < 5e-4
+    # measured: 7.3 % and 2.0 % of the 150 evaluations infeasible
+    assert (~safe.history["feasible"]).mean() < 0.05 < (~plain.history["feasible"]).mean()
+
+
+@pytest.mark.parametrize("kw,message", [
+    ({"initial_points": 0}, "optimizer.make.initial_points=0: must be an integer >= 1"),
+    ({"candidates": 2.5}, "optimizer.make.candidates=2.5: must be an integer >= 1"),
+    ({"max_shrinks": -1}, "optimizer.make.max_shrinks=-1: must be an integer >= 0"),
+    ({"margin_sd": -1.0}, "optimizer.make.margin_sd=-1.0: must be null or a number >= 0"),
+    ({"target_infeasible": 0.1}, "optimizer.make.target_infeasible=0.1: must be null or in (0, 1), with margin_sd set"),
+    ({"margin_sd": 1.0, "target_infeasible": 1.0},
+     "optimizer.make.target_infeasible=1.0: must be null or in (0, 1), with margin_sd set"),
+    ({"margin_step": 0.0}, "optimizer.make.margin_step=0.0: must be > 0"),
+    ({"constraint_columns": "some"}, "optimizer.make.constraint_columns='some': expected one of ['violated', 'all']"),
+])
+def test_bad_settings_are_refused_by_key(kw, message):
+    with pytest.raises(ConfigError) as err:
+        make(**kw)
+    assert str(err.value) == message
