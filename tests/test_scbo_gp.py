@@ -121,6 +121,19 @@ def test_the_margin_takes_adaptive_conformal_steps():
     assert opt.margin == 0.0  # never below 0
 
 
+def test_spending_the_allowance_targets_the_share_of_the_rollouts_left():
+    p, opt = make(6, budget=11, margin_sd=1.0, target_infeasible=0.2, margin_step=1.0, initial_points=1,
+                  spend_allowance=True)
+    x = opt.ask()
+    opt.tell(x, [1.0], [[1.0]])  # the design, infeasible: 1 of the 0.2·11 = 2.2 allowed
+    # each step's α: (2.2 − infeasible so far) / rollouts left, in [0, 1]
+    for feasible, alpha in [(True, 1.2 / 9), (False, 0.2 / 8), (False, 0.0), (True, 0.0)]:
+        before = opt.margin
+        x = opt.ask()
+        opt.tell(x, [1.0], [[-1.0 if feasible else 1.0]])
+        assert opt.margin == pytest.approx(max(0.0, before + (0.0 if feasible else 1.0) - alpha), abs=1e-12)
+
+
 def test_it_finds_hbs_optimum_and_the_screen_cuts_its_violations():
     p = PROBLEMS["hb"]  # measured at seeds 1, 2, 150 evaluations: f − f* 5.5, 3.8 plain; 5.3, 2.5 screened
     plain = minimize(p, p.x0, method="scbo_gp", budget=150, seed=1, bounds=(p.lower, p.upper))
@@ -141,6 +154,7 @@ def test_it_finds_hbs_optimum_and_the_screen_cuts_its_violations():
     ({"margin_sd": 1.0, "target_infeasible": 1.0},
      "optimizer.make.target_infeasible=1.0: must be null or in (0, 1), with margin_sd set"),
     ({"margin_step": 0.0}, "optimizer.make.margin_step=0.0: must be > 0"),
+    ({"spend_allowance": 1}, "optimizer.make.spend_allowance=1: must be true or false"),
     ({"constraint_columns": "some"}, "optimizer.make.constraint_columns='some': expected one of ['violated', 'all']"),
 ])
 def test_bad_settings_are_refused_by_key(kw, message):

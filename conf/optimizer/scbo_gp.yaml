@@ -22,4 +22,5 @@ make:
   margin_sd: null         # β: a candidate is drawn from only if μ_j + β σ_j ≤ 0 for every modelled g_j; null: no screen
   target_infeasible: null # α: β adapts after each rollout, β += margin_step·(1[infeasible] − α) (null: β fixed)
   margin_step: 0.5        # γ of that step
+  spend_allowance: false  # true: α of each step is the share of the rollouts left that brings the run to α·budget
   max_shrinks: 10         # with a screen: halve the region this often (side/1024) before rolling out the nearest to passing

@@ -18,7 +18,10 @@ max_j (μ_j + β·σ_j) is rolled out (`unscreened`). The models' σ are overcon
 boundary the robots' optima lie on (on jaco_wall the violated constraints came out 2-17 σ above
 their mean), so with `target_infeasible` (α) β adapts as adaptive conformal inference does
 (Gibbs & Candès 2021): after every rollout of the search, β ← max(0, β + `margin_step`·(1[infeasible] − α)),
-which holds the long-run share of infeasible rollouts near α whatever the models' calibration.
+which holds the long-run share of infeasible rollouts near α whatever the models' calibration;
+with `spend_allowance` the α of each step is the share of the rollouts left that would bring the
+run's infeasible ones to α·budget, so a careful stretch lets β fall again and an early burst of
+violations (the models know nothing yet) is paid back by caution later.
 """
 
 from __future__ import annotations
@@ -39,7 +42,8 @@ class SCBOOnGP(Optimizer):
                  length_min: float = 0.5**7, length_max: float = 1.6, success_tolerance: int = 3,
                  failure_tolerance: int | None = None, refit_every: int = 10, max_points: int = 300,
                  constraint_mean: str = "data", constraint_columns: str = "violated", margin_sd: float | None = None,
-                 target_infeasible: float | None = None, margin_step: float = 0.5, max_shrinks: int = 10):
+                 target_infeasible: float | None = None, margin_step: float = 0.5, spend_allowance: bool = False,
+                 max_shrinks: int = 10):
         super().__init__(dimension, x0, sigma0, bounds, seed, budget)
         check_box(self, "optimizer.bounds")
         for key, value in (("initial_points", initial_points), ("refit_every", refit_every),
@@ -53,6 +57,8 @@ class SCBOOnGP(Optimizer):
         if target_infeasible is not None and (margin_sd is None or not 0 < target_infeasible < 1):
             raise ConfigError("optimizer.make.target_infeasible", target_infeasible,
                               "must be null or in (0, 1), with margin_sd set")
+        if not isinstance(spend_allowance, bool):
+            raise ConfigError("optimizer.make.spend_allowance", spend_allowance, "must be true or false")
         if not margin_step > 0:
             raise ConfigError("optimizer.make.margin_step", margin_step, "must be > 0")
         self.region = TrustRegion(length_init, length_min, length_max, success_tolerance,
@@ -60,6 +66,7 @@ class SCBOOnGP(Optimizer):
         self.candidates = candidates if candidates is not None else min(1000, 100 * self.n)
         self.margin = None if margin_sd is None else float(margin_sd)  # β, adapted when target_infeasible is set
         self.target_infeasible, self.margin_step, self.max_shrinks = target_infeasible, float(margin_step), max_shrinks
+        self.spend_allowance = spend_allowance
         self.surrogate = Surrogate(self.lower, self.upper, refit_every, max_points, constraint_mean, constraint_columns)
         self._design = list(initial_design(self.n, initial_points, self.lower, self.upper, seed,
                                            self.x0 if use_x0 else None))
@@ -96,6 +103,15 @@ class SCBOOnGP(Optimizer):
             lo, hi = centre - (centre - lo) / 2, centre + (hi - centre) / 2
         raise AssertionError("unreachable")
 
+    def _target(self, told: int) -> float:
+        """α, or with `spend_allowance` the share of the rollouts left that brings the run's
+        infeasible ones to α·budget (0 once they are there)."""
+        if not self.spend_allowance:
+            return self.target_infeasible
+        infeasible = np.count_nonzero(~self.surrogate.feasible[:told])
+        left = max(self.budget - told, 1)
+        return float(np.clip((self.target_infeasible * self.budget - infeasible) / left, 0.0, 1.0))
+
     def _margin(self, X) -> np.ndarray:
         """max_j (μ_j + β σ_j) over the modelled constraints at each row (−inf without a screen or a model)."""
         if self.margin is None or self.surrogate.columns.size == 0:
@@ -118,4 +134,4 @@ class SCBOOnGP(Optimizer):
                 self.region.update(beats(s.costs[i], s.violation[i], *old))
                 if self.target_infeasible is not None:  # adaptive conformal inference's step
                     missed = float(not s.feasible[i])
-                    self.margin = max(0.0, self.margin + self.margin_step * (missed - self.target_infeasible))
+                    self.margin = max(0.0, self.margin + self.margin_step * (missed - self._target(i + 1)))
