@@ -23,7 +23,7 @@ from pathlib import Path
 import numpy as np
 from threadpoolctl import threadpool_limits
 
-from wbopt.optim import BOCMA, SCBO, ConstrainedBO, OptunaGP, SurrogateScreenedCCA
+from wbopt.optim import BOCMA, SCBO, ConstrainedBO, OptunaGP, SCBOOnGP, SurrogateScreenedCCA
 
 
 def add_history(opt, X, f, G) -> None:
@@ -87,6 +87,10 @@ def main() -> None:
                            {"initial_points": 1, **preset_overrides("bocma_safe")}),
                           ("cca_gp (screening, an ECI step every 10)", SurrogateScreenedCCA, {}),
                           ("cca_gp_safe (held to P(feasible) ≥ 0.5)", SurrogateScreenedCCA, preset_overrides("cca_gp_safe")),
+                          ("scbo_gp (SCBO on wbopt's GPs: Thompson draws over min(1000, 100n) candidates)", SCBOOnGP,
+                           {"initial_points": 1}),
+                          ("scbo_gp_safe (the same with its adaptive margin screen)", SCBOOnGP,
+                           {"initial_points": 1, **preset_overrides("scbo_gp_safe")}),
                           ("optuna_gp (Optuna's GPSampler, the bo extra)", OptunaGP, {"startup": 1}),
                           ("scbo (BoTorch's SCBO, the bo extra, its YAML's refit every 10)", SCBO,
                            {"initial_points": 1, "refit_every": 10})]:

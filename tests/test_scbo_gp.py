@@ -154,6 +154,10 @@ def test_it_finds_hbs_optimum_and_the_screen_cuts_its_violations():
     ({"margin_sd": 1.0, "target_infeasible": 1.0},
      "optimizer.make.target_infeasible=1.0: must be null or in (0, 1), with margin_sd set"),
     ({"margin_step": 0.0}, "optimizer.make.margin_step=0.0: must be > 0"),
+    ({"margin_step": "big"}, "optimizer.make.margin_step='big': must be > 0"),
+    ({"margin_sd": "1"}, "optimizer.make.margin_sd='1': must be null or a number >= 0"),
+    ({"margin_sd": 1.0, "target_infeasible": "0.1"},
+     "optimizer.make.target_infeasible='0.1': must be null or in (0, 1), with margin_sd set"),
     ({"spend_allowance": 1}, "optimizer.make.spend_allowance=1: must be true or false"),
     ({"constraint_columns": "some"}, "optimizer.make.constraint_columns='some': expected one of ['violated', 'all']"),
 ])

@@ -32,6 +32,7 @@ from scipy.stats import qmc
 from wbopt.errors import ConfigError
 from wbopt.optim.base import Optimizer
 from wbopt.optim.cbo import check_box, initial_design
+from wbopt.optim.cca import is_number
 from wbopt.optim.surrogate import Surrogate
 from wbopt.optim.trust_region import TrustRegion, beats, perturbed_candidates
 
@@ -52,14 +53,15 @@ class SCBOOnGP(Optimizer):
                 raise ConfigError(f"optimizer.make.{key}", value, "must be an integer >= 1")
         if isinstance(max_shrinks, bool) or not isinstance(max_shrinks, int) or max_shrinks < 0:
             raise ConfigError("optimizer.make.max_shrinks", max_shrinks, "must be an integer >= 0")
-        if margin_sd is not None and not (np.isfinite(margin_sd) and margin_sd >= 0):
+        if margin_sd is not None and not (is_number(margin_sd) and np.isfinite(margin_sd) and margin_sd >= 0):
             raise ConfigError("optimizer.make.margin_sd", margin_sd, "must be null or a number >= 0")
-        if target_infeasible is not None and (margin_sd is None or not 0 < target_infeasible < 1):
+        if target_infeasible is not None and (margin_sd is None or not is_number(target_infeasible)
+                                              or not 0 < target_infeasible < 1):
             raise ConfigError("optimizer.make.target_infeasible", target_infeasible,
                               "must be null or in (0, 1), with margin_sd set")
         if not isinstance(spend_allowance, bool):
             raise ConfigError("optimizer.make.spend_allowance", spend_allowance, "must be true or false")
-        if not margin_step > 0:
+        if not (is_number(margin_step) and margin_step > 0):
             raise ConfigError("optimizer.make.margin_step", margin_step, "must be > 0")
         self.region = TrustRegion(length_init, length_min, length_max, success_tolerance,
                                   max(4, self.n) if failure_tolerance is None else failure_tolerance)
@@ -71,7 +73,7 @@ class SCBOOnGP(Optimizer):
         self._design = list(initial_design(self.n, initial_points, self.lower, self.upper, seed,
                                            self.x0 if use_x0 else None))
         self.shrinks = 0       # candidate sets drawn again in a smaller region, without a rollout
-        self.unscreened = 0    # asks that rolled out a candidate under feasible_above (none passed)
+        self.unscreened = 0    # asks that rolled out a candidate outside the margin (none passed)
 
     def ask(self) -> np.ndarray:
         if self._design:
