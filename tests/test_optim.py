@@ -226,7 +226,7 @@ def test_every_optimizer_yaml_is_its_registered_class_and_back():
             presets[path.stem] = node
         else:
             names[node["name"]] = node["make"]["_target_"]
-    assert set(names) == set(REGISTRY) and set(presets) == {"cca_gp_safe", "bocma_safe"}
+    assert set(names) == set(REGISTRY) and set(presets) == {"cca_gp_safe", "bocma_safe", "scbo_gp_safe"}
     for name, node in presets.items():
         base = node["defaults"][0]
         assert base in REGISTRY and name not in REGISTRY and "_target_" not in node["make"]

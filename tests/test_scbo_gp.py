@@ -126,12 +126,62 @@ def test_spending_the_allowance_targets_the_share_of_the_rollouts_left():
                   spend_allowance=True)
     x = opt.ask()
     opt.tell(x, [1.0], [[1.0]])  # the design, infeasible: 1 of the 0.2·11 = 2.2 allowed
-    # each step's α: (2.2 − infeasible so far) / rollouts left, in [0, 1]
-    for feasible, alpha in [(True, 1.2 / 9), (False, 0.2 / 8), (False, 0.0), (True, 0.0)]:
+    # each step's α: (2.2 − infeasible before it) / rollouts left before it, in [0, 1]
+    for feasible, alpha in [(True, 1.2 / 10), (False, 1.2 / 9), (False, 0.2 / 8), (True, 0.0)]:
         before = opt.margin
         x = opt.ask()
         opt.tell(x, [1.0], [[-1.0 if feasible else 1.0]])
         assert opt.margin == pytest.approx(max(0.0, before + (0.0 if feasible else 1.0) - alpha), abs=1e-12)
+
+
+def test_the_designs_last_point_is_the_searchs_first_as_in_scbo():
+    p, opt = make(7, margin_sd=1.0, target_infeasible=0.1, margin_step=0.5, initial_points=3)
+    for feasible in (True, True):
+        opt.tell(opt.ask(), [1.0], [[-1.0]])
+    assert opt.margin == 1.0 and opt.region.successes == 0  # the first two design points: no step
+    opt.tell(opt.ask(), [0.5], [[-1.0]])  # the last one: one step, one success
+    assert opt.margin == pytest.approx(1.0 - 0.05) and opt.region.successes == 1
+
+
+def test_a_batch_is_one_success_of_the_region_if_any_point_beats_the_best_before_it():
+    p, opt = make(8, initial_points=1, success_tolerance=3)
+    opt.tell(opt.ask(), [10.0], [[-1.0]])
+    X = np.array([[2.0, 2.0], [2.1, 2.1], [2.2, 2.2]])
+    opt.tell(X, [5.0, 6.0, 7.0], [[-1.0]] * 3)  # each beats 10, none the one before it
+    assert opt.region.successes == 1 and opt.region.length == 0.8
+    opt.tell(X, [20.0, 30.0, 40.0], [[-1.0]] * 3)
+    assert opt.region.successes == 0 and opt.region.failures == 1
+
+
+def test_a_crashed_rollout_is_never_the_centre():
+    p, opt = make(9, initial_points=1)
+    opt.tell(opt.ask(), [3.0], [[0.5]])
+    opt.tell(np.array([[1.0, 1.0]]), [np.nan], [[-1.0]])  # no cost: infinitely violating, whatever g says
+    s = opt.surrogate
+    assert s.incumbent() == 0 and s.violation[1] == np.inf
+    assert opt.region.failures == 1  # not an improvement either
+
+
+def test_all_columns_model_every_constraint_that_ever_changed():
+    p, opt = make(10, initial_points=1, constraint_columns="all")
+    for k in range(3):
+        x = opt.ask()
+        opt.tell(x, [1.0], [[-1.0 - k, 0.0, -5.0 + k]])  # never violated, but the first and last change
+    opt.surrogate.update()
+    assert opt.surrogate.columns.tolist() == [0, 2]
+
+
+def test_when_nothing_passes_the_smallest_region_is_tried_then_the_nearest_to_passing_rolled_out():
+    p, opt = make(11, initial_points=1, margin_sd=1e6, max_shrinks=3)
+    opt.tell(opt.ask(), [1.0], [[-0.1]])
+    opt.tell(np.array([[3.0, 3.0]]), [2.0], [[0.5]])  # a violation: the constraint is modelled
+    x = opt.ask()
+    assert opt.shrinks == 3 and opt.unscreened == 1
+    s = opt.surrogate
+    centre = (s.X[s.incumbent()] - opt.lower) / (opt.upper - opt.lower)
+    lo, hi = opt.region.bounds(centre, s.f_model.lengths)
+    u = (x[0] - opt.lower) / (opt.upper - opt.lower)
+    assert np.all(np.abs(u - centre) <= (hi - lo) / 2 / 2**3 + 1e-12)  # inside the region halved three times
 
 
 def test_it_finds_hbs_optimum_and_the_screen_cuts_its_violations():
@@ -153,15 +203,29 @@ def test_it_finds_hbs_optimum_and_the_screen_cuts_its_violations():
     ({"target_infeasible": 0.1}, "optimizer.make.target_infeasible=0.1: must be null or in (0, 1), with margin_sd set"),
     ({"margin_sd": 1.0, "target_infeasible": 1.0},
      "optimizer.make.target_infeasible=1.0: must be null or in (0, 1), with margin_sd set"),
-    ({"margin_step": 0.0}, "optimizer.make.margin_step=0.0: must be > 0"),
-    ({"margin_step": "big"}, "optimizer.make.margin_step='big': must be > 0"),
+    ({"margin_step": 0.0}, "optimizer.make.margin_step=0.0: must be a finite number > 0"),
+    ({"margin_step": "big"}, "optimizer.make.margin_step='big': must be a finite number > 0"),
+    ({"margin_step": float("inf")}, "optimizer.make.margin_step=inf: must be a finite number > 0"),
+    ({"candidates": 20000}, "optimizer.make.candidates=20000: must be at most 10000 (the draw is O(q²))"),
+    ({"use_x0": "yes"}, "optimizer.make.use_x0='yes': must be true or false"),
+    ({"length_init": "0.8"}, "optimizer.make.length_init='0.8': must satisfy 0 < length_min (0.0078125) < length_init "
+                             "<= length_max (1.6)"),
+    ({"spend_allowance": True},
+     "optimizer.make.spend_allowance=True: must be true or false, and true only with target_infeasible set"),
     ({"margin_sd": "1"}, "optimizer.make.margin_sd='1': must be null or a number >= 0"),
     ({"margin_sd": 1.0, "target_infeasible": "0.1"},
      "optimizer.make.target_infeasible='0.1': must be null or in (0, 1), with margin_sd set"),
-    ({"spend_allowance": 1}, "optimizer.make.spend_allowance=1: must be true or false"),
+    ({"spend_allowance": 1},
+     "optimizer.make.spend_allowance=1: must be true or false, and true only with target_infeasible set"),
     ({"constraint_columns": "some"}, "optimizer.make.constraint_columns='some': expected one of ['violated', 'all']"),
 ])
 def test_bad_settings_are_refused_by_key(kw, message):
     with pytest.raises(ConfigError) as err:
         make(**kw)
     assert str(err.value) == message
+
+
+def test_a_step_size_that_is_not_a_number_is_refused_by_key():
+    with pytest.raises(ConfigError) as err:
+        SCBOOnGP(2, np.zeros(2), None, (np.full(2, -1.0), np.ones(2)), 1, 10)
+    assert str(err.value) == "optimizer.make.sigma0=None: must be > 0 (fraction of the box width)"

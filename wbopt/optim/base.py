@@ -52,7 +52,7 @@ class Optimizer(ABC):
         if not np.all(np.isfinite(x0)):
             raise ConfigError("optimizer.x0", x0.tolist(), "must be finite")
         self.x0 = np.clip(x0, lo, hi)
-        if not sigma0 > 0:
+        if isinstance(sigma0, bool) or not isinstance(sigma0, (int, float)) or not sigma0 > 0:
             raise ConfigError("optimizer.make.sigma0", sigma0, "must be > 0 (fraction of the box width)")
         if int(budget) < 1:
             raise ConfigError("budget", budget, "must be >= 1 evaluation")

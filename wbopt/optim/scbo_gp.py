@@ -7,8 +7,11 @@ least violating one while none is), shaped by the cost GP's length scales; each 
 coordinates, and rolls out the one a joint posterior draw (Thompson sampling) of the cost and
 the constraints picks: the lowest drawn cost among the candidates the draw calls feasible, the
 least drawn violation if it calls none feasible. The models are the `Surrogate`'s: one GP for
-the cost, one shared kernel for the constraint columns ever violated (one Cholesky serves them,
-for the draw as for the fit), ML-II every `refit_every` points.
+the cost, one shared kernel for the constraint columns ever violated (`constraint_columns: all`:
+every column that ever changed; one Cholesky serves them, for the draw as for the fit), ML-II
+every `refit_every` points. A batch told at once is one success of the region if any of its
+points beats the best before it (TuRBO's rule); as in `scbo`, the design's last point is told
+after the design has run out and so counts as the search's first.
 
 `margin_sd` (β) holds the candidates to the constraint models first: only those with
 μ_j + β·σ_j ≤ 0 for every modelled constraint may be drawn from (null: SCBO's rule alone). When
@@ -18,10 +21,11 @@ max_j (μ_j + β·σ_j) is rolled out (`unscreened`). The models' σ are overcon
 boundary the robots' optima lie on (on jaco_wall the violated constraints came out 2-17 σ above
 their mean), so with `target_infeasible` (α) β adapts as adaptive conformal inference does
 (Gibbs & Candès 2021): after every rollout of the search, β ← max(0, β + `margin_step`·(1[infeasible] − α)),
-which holds the long-run share of infeasible rollouts near α whatever the models' calibration;
-with `spend_allowance` the α of each step is the share of the rollouts left that would bring the
-run's infeasible ones to α·budget, so a careful stretch lets β fall again and an early burst of
-violations (the models know nothing yet) is paid back by caution later.
+which pushes the long-run share of infeasible rollouts towards α whatever the models'
+calibration (from above: β stops at 0, and a fallback rolls out whatever is nearest); with
+`spend_allowance` the α of each step is the share of the rollouts left, before this one, that
+would bring the run's infeasible ones to α·budget, so a careful stretch lets β fall again and an
+early burst of violations (the models know nothing yet) is paid back by caution later.
 """
 
 from __future__ import annotations
@@ -35,6 +39,9 @@ from wbopt.optim.cbo import check_box, initial_design
 from wbopt.optim.cca import is_number
 from wbopt.optim.surrogate import Surrogate
 from wbopt.optim.trust_region import TrustRegion, beats, perturbed_candidates
+
+
+MAX_CANDIDATES = 10000
 
 
 class SCBOOnGP(Optimizer):
@@ -51,6 +58,10 @@ class SCBOOnGP(Optimizer):
                            ("candidates", 1 if candidates is None else candidates), ("max_points", max_points)):
             if isinstance(value, bool) or not isinstance(value, int) or value < 1:
                 raise ConfigError(f"optimizer.make.{key}", value, "must be an integer >= 1")
+        if candidates is not None and candidates > MAX_CANDIDATES:
+            raise ConfigError("optimizer.make.candidates", candidates, f"must be at most {MAX_CANDIDATES} (the draw is O(q²))")
+        if not isinstance(use_x0, bool):
+            raise ConfigError("optimizer.make.use_x0", use_x0, "must be true or false")
         if isinstance(max_shrinks, bool) or not isinstance(max_shrinks, int) or max_shrinks < 0:
             raise ConfigError("optimizer.make.max_shrinks", max_shrinks, "must be an integer >= 0")
         if margin_sd is not None and not (is_number(margin_sd) and np.isfinite(margin_sd) and margin_sd >= 0):
@@ -59,10 +70,11 @@ class SCBOOnGP(Optimizer):
                                               or not 0 < target_infeasible < 1):
             raise ConfigError("optimizer.make.target_infeasible", target_infeasible,
                               "must be null or in (0, 1), with margin_sd set")
-        if not isinstance(spend_allowance, bool):
-            raise ConfigError("optimizer.make.spend_allowance", spend_allowance, "must be true or false")
-        if not (is_number(margin_step) and margin_step > 0):
-            raise ConfigError("optimizer.make.margin_step", margin_step, "must be > 0")
+        if not isinstance(spend_allowance, bool) or (spend_allowance and target_infeasible is None):
+            raise ConfigError("optimizer.make.spend_allowance", spend_allowance,
+                              "must be true or false, and true only with target_infeasible set")
+        if not (is_number(margin_step) and np.isfinite(margin_step) and margin_step > 0):
+            raise ConfigError("optimizer.make.margin_step", margin_step, "must be a finite number > 0")
         self.region = TrustRegion(length_init, length_min, length_max, success_tolerance,
                                   max(4, self.n) if failure_tolerance is None else failure_tolerance)
         self.candidates = candidates if candidates is not None else min(1000, 100 * self.n)
@@ -105,13 +117,13 @@ class SCBOOnGP(Optimizer):
             lo, hi = centre - (centre - lo) / 2, centre + (hi - centre) / 2
         raise AssertionError("unreachable")
 
-    def _target(self, told: int) -> float:
-        """α, or with `spend_allowance` the share of the rollouts left that brings the run's
-        infeasible ones to α·budget (0 once they are there)."""
+    def _target(self, before: int) -> float:
+        """α, or with `spend_allowance` the share of the rollouts left after the first `before`
+        that brings the run's infeasible ones to α·budget (0 once they are there)."""
         if not self.spend_allowance:
             return self.target_infeasible
-        infeasible = np.count_nonzero(~self.surrogate.feasible[:told])
-        left = max(self.budget - told, 1)
+        infeasible = np.count_nonzero(~self.surrogate.feasible[:before])
+        left = max(self.budget - before, 1)
         return float(np.clip((self.target_infeasible * self.budget - infeasible) / left, 0.0, 1.0))
 
     def _margin(self, X) -> np.ndarray:
@@ -123,7 +135,7 @@ class SCBOOnGP(Optimizer):
 
     def _candidates(self, centre, lo, hi) -> np.ndarray:
         sobol = qmc.Sobol(self.n, scramble=True, seed=self.rng)
-        unit = sobol.random_base2(int(np.ceil(np.log2(self.candidates))))[: self.candidates]  # balanced: a power of 2
+        unit = sobol.random_base2(int(np.ceil(np.log2(self.candidates))))[: self.candidates]  # scipy draws powers of 2
         return perturbed_candidates(centre, lo + (hi - lo) * unit, self.rng)
 
     def _tell(self, X, costs, G) -> None:
@@ -131,9 +143,11 @@ class SCBOOnGP(Optimizer):
         before = None if len(s.X) == 0 or self._design else s.incumbent()
         old = None if before is None else (s.costs[before], s.violation[before])
         s.add(X, costs, G)
-        if old is not None:
-            for i in range(len(s.X) - len(X), len(s.X)):
-                self.region.update(beats(s.costs[i], s.violation[i], *old))
-                if self.target_infeasible is not None:  # adaptive conformal inference's step
-                    missed = float(not s.feasible[i])
-                    self.margin = max(0.0, self.margin + self.margin_step * (missed - self._target(i + 1)))
+        if old is None:
+            return
+        told = range(len(s.X) - len(X), len(s.X))
+        self.region.update(any(beats(s.costs[i], s.violation[i], *old) for i in told))
+        if self.target_infeasible is not None:
+            for i in told:  # adaptive conformal inference's step, one per rollout
+                missed = float(not s.feasible[i])
+                self.margin = max(0.0, self.margin + self.margin_step * (missed - self._target(i)))

@@ -51,8 +51,9 @@ class Surrogate:
 
     @property
     def violation(self) -> np.ndarray:
-        """Σ_j max(0, g_j) of every point (+inf where a value was non-finite)."""
-        return np.sum(np.maximum(self.G, 0.0), axis=1)
+        """Σ_j max(0, g_j) of every point (+inf where a value was non-finite, the cost included:
+        a crashed rollout is never the least violating point)."""
+        return np.where(np.isfinite(self.costs), np.sum(np.maximum(self.G, 0.0), axis=1), np.inf)
 
     @property
     def feasible(self) -> np.ndarray:
