@@ -43,6 +43,10 @@ for problem, cobyqa, cbo, bocma, cca_gp in [("tr2", 1e-6, 1e-3, 1e-4, 1e-4), ("g
 # hb 7.6e-7, schwefel240 2.6e-5
 for problem, optuna_gp in [("tr2", 1e-3), ("g06", 5e-2), ("hb", 1e-5), ("schwefel240", 1e-4)]:
     TOL[problem]["optuna_gp"] = optuna_gp
+# scbo_gp (SCBO on wbopt's GPs, 150 evaluations), measured at seed 1 with one BLAS thread: tr2 2.8e-4, g06 5.4e-2
+# (Thompson draws rarely land in g06's thin feasible crescent), hb 1.8e-4, schwefel240 1.3e-3
+for problem, scbo_gp in [("tr2", 1e-3), ("g06", 0.2), ("hb", 1e-3), ("schwefel240", 5e-3)]:
+    TOL[problem]["scbo_gp"] = scbo_gp
 CASES = [(p, m) for p in TOL for m in REGISTRY.methods()]
 
 
