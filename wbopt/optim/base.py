@@ -11,6 +11,11 @@ from wbopt.errors import ConfigError
 from wbopt.nonfinite import sanitize  # noqa: F401 - every tell applies it (re-exported for the methods)
 
 
+def is_number(value) -> bool:
+    """An int or float, not a bool (a YAML `true` is no number)."""
+    return isinstance(value, (int, float)) and not isinstance(value, bool)
+
+
 def derive_seed(seed: int, stream: str = "") -> int:
     """A positive 31-bit seed derived from the run seed (pycma treats 0 as 'random')."""
     if not 0 <= int(seed) < 2**32:  # a wider seed would share its low 32 bits' streams
@@ -52,7 +57,7 @@ class Optimizer(ABC):
         if not np.all(np.isfinite(x0)):
             raise ConfigError("optimizer.x0", x0.tolist(), "must be finite")
         self.x0 = np.clip(x0, lo, hi)
-        if isinstance(sigma0, bool) or not isinstance(sigma0, (int, float)) or not sigma0 > 0:
+        if not (is_number(sigma0) and sigma0 > 0):
             raise ConfigError("optimizer.make.sigma0", sigma0, "must be > 0 (fraction of the box width)")
         if int(budget) < 1:
             raise ConfigError("budget", budget, "must be >= 1 evaluation")

@@ -28,13 +28,9 @@ from __future__ import annotations
 import numpy as np
 
 from wbopt.errors import ConfigError
-from wbopt.optim.base import derive_seed
+from wbopt.optim.base import derive_seed, is_number
 from wbopt.optim.oneplusone import OnePlusOneCMA
 from wbopt.optim.slsqp import SLSQPBaseline
-
-
-def is_number(value) -> bool:
-    return isinstance(value, (int, float)) and not isinstance(value, bool)
 
 
 def check_polish(polish_below, polish_margin) -> None:

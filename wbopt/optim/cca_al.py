@@ -26,8 +26,8 @@ from __future__ import annotations
 import numpy as np
 
 from wbopt.errors import ConfigError
-from wbopt.optim.base import Delegating, derive_seed
-from wbopt.optim.cca import OnePlusOneCCA, check_polish, is_number, next_polish_batch, start_polish
+from wbopt.optim.base import Delegating, derive_seed, is_number
+from wbopt.optim.cca import OnePlusOneCCA, check_polish, next_polish_batch, start_polish
 from wbopt.optim.pycma_al import PycmaAugmentedLagrangian
 from wbopt.optim.pycma_al_ipop import PycmaALIPOP
 

@@ -34,9 +34,8 @@ import numpy as np
 from scipy.stats import qmc
 
 from wbopt.errors import ConfigError
-from wbopt.optim.base import Optimizer
+from wbopt.optim.base import Optimizer, is_number
 from wbopt.optim.cbo import check_box, initial_design
-from wbopt.optim.cca import is_number
 from wbopt.optim.surrogate import Surrogate
 from wbopt.optim.trust_region import TrustRegion, beats, perturbed_candidates
 
@@ -108,14 +107,17 @@ class SCBOOnGP(Optimizer):
         """Candidates in the region (x units) and their max_j (μ_j + β σ_j) (≤ 0 passes); a
         smaller region while none passes."""
         lo, hi = self.region.bounds(centre, self.surrogate.f_model.lengths)
-        for shrink in range(self.max_shrinks + 1):
-            X = self.lower + self._candidates(centre, lo, hi) * (self.upper - self.lower)
-            margin = self._margin(X)
-            if np.any(margin <= 0) or shrink == self.max_shrinks:
+        for _ in range(self.max_shrinks):
+            X, margin = self._margined(centre, lo, hi)
+            if np.any(margin <= 0):
                 return X, margin
             self.shrinks += 1
             lo, hi = centre - (centre - lo) / 2, centre + (hi - centre) / 2
-        raise AssertionError("unreachable")
+        return self._margined(centre, lo, hi)
+
+    def _margined(self, centre, lo, hi) -> tuple[np.ndarray, np.ndarray]:
+        X = self.lower + self._candidates(centre, lo, hi) * (self.upper - self.lower)
+        return X, self._margin(X)
 
     def _target(self, before: int) -> float:
         """α, or with `spend_allowance` the share of the rollouts left after the first `before`

@@ -7,13 +7,13 @@ from __future__ import annotations
 import numpy as np
 
 from wbopt.errors import ConfigError
+from wbopt.optim.base import is_number
 
 
 class TrustRegion:
     def __init__(self, length_init: float = 0.8, length_min: float = 0.5**7, length_max: float = 1.6,
                  success_tolerance: int = 3, failure_tolerance: int = 4):
-        numbers = all(isinstance(v, (int, float)) and not isinstance(v, bool) for v in (length_init, length_min, length_max))
-        if not numbers or not 0 < length_min < length_init <= length_max:
+        if not all(map(is_number, (length_init, length_min, length_max))) or not 0 < length_min < length_init <= length_max:
             raise ConfigError("optimizer.make.length_init", length_init,
                               f"must satisfy 0 < length_min ({length_min}) < length_init <= length_max ({length_max})")
         for key, value in (("success_tolerance", success_tolerance), ("failure_tolerance", failure_tolerance)):
