@@ -126,12 +126,41 @@ def test_spending_the_allowance_targets_the_share_of_the_rollouts_left():
                   spend_allowance=True)
     x = opt.ask()
     opt.tell(x, [1.0], [[1.0]])  # the design, infeasible: 1 of the 0.2·11 = 2.2 allowed
+    opt.tell(opt.ask(), [1.0], [[-1.0]])  # the first feasible rollout, asked without a screen: no step
+    assert opt.margin == 1.0
     # each step's α: (2.2 − infeasible before it) / rollouts left before it, in [0, 1]
-    for feasible, alpha in [(True, 1.2 / 10), (False, 1.2 / 9), (False, 0.2 / 8), (True, 0.0)]:
+    for feasible, alpha in [(True, 1.2 / 9), (False, 1.2 / 8), (False, 0.2 / 7), (True, 0.0)]:
         before = opt.margin
         x = opt.ask()
         opt.tell(x, [1.0], [[-1.0 if feasible else 1.0]])
         assert opt.margin == pytest.approx(max(0.0, before + (0.0 if feasible else 1.0) - alpha), abs=1e-12)
+
+
+def test_from_an_infeasible_start_there_is_no_screen_and_no_step_until_a_feasible_point():
+    p, opt = make(12, margin_sd=1.0, target_infeasible=0.1, margin_step=0.5, initial_points=1)
+    opt.tell(opt.ask(), [1.0], [[0.5]])  # the design, infeasible
+    for k in range(3):
+        x = opt.ask()
+        assert opt._margin(x)[0] == -np.inf and opt.shrinks == 0 and opt.unscreened == 0
+        opt.tell(x, [1.0], [[0.4 - 0.1 * k]])  # still infeasible: β stays
+        assert opt.margin == 1.0
+    opt.tell(opt.ask(), [1.0], [[-0.1]])  # the first feasible point: asked unscreened, no step
+    assert opt.margin == 1.0
+    x = opt.ask()
+    assert np.isfinite(opt._margin(x)[0])  # the screen speaks from now on
+    opt.tell(x, [1.0], [[0.2]])
+    assert opt.margin == pytest.approx(1.45)
+
+
+def test_the_screened_preset_finds_a_feasible_point_from_an_infeasible_start():
+    p = PROBLEMS["tr2"]  # feasible: x1 + x2 ≥ 2
+    start = np.array([-3.0, -3.0])
+    assert p(start)[1][0] > 0
+    opt = SCBOOnGP(2, start, 0.1, (p.lower, p.upper), 13, 40, margin_sd=1.0, target_infeasible=0.1,
+                   margin_step=0.5, initial_points=1)
+    ask_tell(opt, p, 40)
+    s = opt.surrogate
+    assert s.feasible.any() and s.best_cost() < 8.0  # f = 18 at the start, 2 at the optimum
 
 
 def test_the_designs_last_point_is_the_searchs_first_as_in_scbo():

@@ -14,7 +14,12 @@ points beats the best before it (TuRBO's rule); as in `scbo`, the design's last 
 after the design has run out and so counts as the search's first.
 
 `margin_sd` (β) holds the candidates to the constraint models first: only those with
-μ_j + β·σ_j ≤ 0 for every modelled constraint may be drawn from (null: SCBO's rule alone). When
+μ_j + β·σ_j ≤ 0 for every modelled constraint may be drawn from (null: SCBO's rule alone). Until
+a first feasible point is found there is no screen and β does not move: from an infeasible start
+every candidate is predicted infeasible, SCBO's least-violation rule is what leads out, and β
+would only climb with the rollouts no screen could have spared (on icub_one_hand, before this
+rule: +0.45 per rollout, and no feasible rollout in 300 in any of 14 seeds; the fallback below
+then prefers the candidates the models know best, next to the least violating point). When
 none is, the candidates are drawn again in a region of half the side, up to `max_shrinks` times
 (no rollout, the region's own side unchanged); if still none, the one with the smallest
 max_j (μ_j + β·σ_j) is rolled out (`unscreened`). The models' σ are overconfident at the
@@ -129,8 +134,9 @@ class SCBOOnGP(Optimizer):
         return float(np.clip((self.target_infeasible * self.budget - infeasible) / left, 0.0, 1.0))
 
     def _margin(self, X) -> np.ndarray:
-        """max_j (μ_j + β σ_j) over the modelled constraints at each row (−inf without a screen or a model)."""
-        if self.margin is None or self.surrogate.columns.size == 0:
+        """max_j (μ_j + β σ_j) over the modelled constraints at each row (−inf without a screen, a
+        model or a feasible point)."""
+        if self.margin is None or self.surrogate.columns.size == 0 or not self.surrogate.feasible.any():
             return np.full(len(X), -np.inf)
         _, _, mu_g, sd_g = self.surrogate.predict(X)
         return np.max(mu_g + self.margin * sd_g, axis=1)
@@ -150,6 +156,8 @@ class SCBOOnGP(Optimizer):
         told = range(len(s.X) - len(X), len(s.X))
         self.region.update(any(beats(s.costs[i], s.violation[i], *old) for i in told))
         if self.target_infeasible is not None:
-            for i in told:  # adaptive conformal inference's step, one per rollout
+            for i in told:  # adaptive conformal inference's step, one per rollout asked under the screen
+                if not s.feasible[:i].any():
+                    continue
                 missed = float(not s.feasible[i])
                 self.margin = max(0.0, self.margin + self.margin_step * (missed - self._target(i)))
