@@ -1,7 +1,7 @@
 """Fewer rollouts for the same safe result (issue 14): model-based methods against cca on robot
 experiments, from run folders (tables only).
 
-    python analysis/surrogate_table.py DIR [--out OUT] [--reference cca] [--at 300]
+    python analysis/surrogate_table.py DIR [--out OUT] [--reference cca] [--at 300] [--target EXPERIMENT=φ ...]
 
 Per experiment × method × budget, over seeds: the best feasible φ after `at` rollouts and at the
 end (median), the rollouts until the best feasible φ reaches the reference method's median final
@@ -74,14 +74,16 @@ def perfect_screen(row: dict, feasible: np.ndarray, at: int) -> dict:
             "infeasible_frac": 0.0, "short": short, "rollout_s": np.nan, "method_s": np.nan}
 
 
-def summarize(runs: pd.DataFrame, reference: str, at: int) -> pd.DataFrame:
+def summarize(runs: pd.DataFrame, reference: str, at: int, targets: dict | None = None) -> pd.DataFrame:
     out = []
     for exp, e in runs.groupby("experiment"):
         ref = e[e["method"] == reference]
         target = float(ref[ref["budget"] == ref["budget"].max()]["phi_final"].median()) if len(ref) else np.nan
+        target = (targets or {}).get(exp, target)
         for (method, budget), g in e.groupby(["method", "budget"]):
             reach = [float(np.flatnonzero(c >= target)[0] + 1) if np.any(c >= target) else np.nan for c in g["curve"]]
             row = {"experiment": exp, "method": method, "budget": budget, "runs": len(g), "target_phi": target,
+                   "target_given": exp in (targets or {}),
                    "phi_at_median": quartiles(g["phi_at"])[1], "phi_final_median": quartiles(g["phi_final"])[1],
                    "rollouts_to_target_median": quartiles(reach)[1], "reached": float(np.isfinite(reach).mean()),
                    "infeasible_frac_median": quartiles(g["infeasible_frac"])[1],
@@ -108,7 +110,8 @@ def markdown(summary: pd.DataFrame, reference: str, at: int) -> str:
                  "" if np.isnan(r["distance_median_m"]) else f"{r['distance_median_m']:.3f} m",
                  "" if np.isnan(r["within_tolerance"]) else f"{r['within_tolerance']:.0%}",
                  "" if np.isnan(r["rollout_s"]) else f"{r['rollout_s']:.3f} + {r['method_s']:.3f}"] for _, r in g.iterrows()]
-        title = f"{exp} ({reference}'s median final φ at its largest budget: {g['target_phi'].iloc[0]:.4f})"
+        title = (f"{exp} (target φ, given: {g['target_phi'].iloc[0]:.4f})" if g["target_given"].iloc[0] else
+                 f"{exp} ({reference}'s median final φ at its largest budget: {g['target_phi'].iloc[0]:.4f})")
         lines += markdown_section(title, header, rows)
     return "\n".join(lines) + "\nmedians over seeds"
 
@@ -149,14 +152,23 @@ def main(argv=None) -> int:
     ap.add_argument("--out", type=Path, default=None)
     ap.add_argument("--reference", default="cca")
     ap.add_argument("--at", type=int, default=300)
+    ap.add_argument("--target", action="append", default=[], metavar="EXPERIMENT=PHI",
+                    help="the reference φ of an experiment, instead of its reference runs' median")
     args = ap.parse_args(argv)
+    targets = {}
+    for item in args.target:
+        exp, _, value = item.partition("=")
+        try:
+            targets[exp] = float(value)
+        except ValueError:
+            ap.error(f"--target {item!r}: expected EXPERIMENT=PHI, PHI a number")
     out = args.out or args.dir
     out.mkdir(parents=True, exist_ok=True)
     runs = load(args.dir, args.at, args.reference)
     if runs.empty:
         print(f"surrogate_table: no finished robot runs below {args.dir}", file=sys.stderr)
         return 1
-    summary = summarize(runs, args.reference, args.at)
+    summary = summarize(runs, args.reference, args.at, targets)
     text = markdown(summary, args.reference, args.at)
     save_csv(summary, out / "surrogate_table.csv", text)
     curves_figure(runs, out / "surrogate_curves.png")

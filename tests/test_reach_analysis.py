@@ -167,6 +167,24 @@ def test_surrogate_table_numbers_and_curves(tmp_path):
     assert (tmp_path / "surrogate_curves.png").stat().st_size > 10_000
 
 
+def test_surrogate_table_takes_a_given_target_where_the_reference_runs_are_elsewhere(tmp_path):
+    root = tmp_path / "runs"
+    write_run(root, "gp_1", experiment="jaco_wall", method="cca_gp", fitness=-0.24, feasible=True,
+              final_errors=[0.001], seed=1, best_so_far=[np.nan, -0.5, -0.24, -0.24])
+    write_run(root, "gp_2", experiment="jaco_wall", method="cca_gp", fitness=-0.45, feasible=True,
+              final_errors=[0.3], seed=2, best_so_far=[np.nan, -0.9, -0.9, -0.45])
+    script = [sys.executable, str(ROOT / "analysis" / "surrogate_table.py"), str(root), "--at", "2", "--out", str(tmp_path)]
+    res = subprocess.run(script + ["--target", "jaco_wall=-0.5"], capture_output=True, text=True, timeout=120)
+    assert res.returncode == 0, res.stderr
+    s = pd.read_csv(tmp_path / "surrogate_table.csv").set_index("method")
+    assert s.loc["cca_gp", "target_phi"] == -0.5 and bool(s.loc["cca_gp", "target_given"])
+    assert s.loc["cca_gp", "rollouts_to_target_median"] == pytest.approx(3) and s.loc["cca_gp", "reached"] == 1.0  # 2 and 4
+    assert "### jaco_wall (target φ, given: -0.5000)" in res.stdout
+    bad = subprocess.run(script + ["--target", "jaco_wall"], capture_output=True, text=True, timeout=120)
+    assert bad.returncode == 2 and "--target 'jaco_wall': expected EXPERIMENT=PHI, PHI a number" in bad.stderr
+    assert "Traceback" not in bad.stderr
+
+
 def test_surrogate_table_bounds_what_a_perfect_screen_could_give_the_reference(tmp_path):
     """cca's runs with their infeasible rollouts free: seed 1's feasible rollouts are 1, 3, 5, 6
     (bests −0.8, −0.5, −0.3, −0.3), so after 2 of them −0.5 and the target −0.25 is never reached;
