@@ -18,7 +18,7 @@ after the design has run out and so counts as the search's first.
 a first feasible point is found there is no screen and β does not move: from an infeasible start
 every candidate is predicted infeasible, SCBO's least-violation rule is what leads out, and β
 would only climb with the rollouts no screen could have spared (on icub_one_hand, before this
-rule: +0.45 per rollout, and no feasible rollout in 300 in any of 14 seeds; the fallback below
+rule: +0.45 per rollout, and no feasible rollout in 300 in any of 12 seeds; the fallback below
 then prefers the candidates the models know best, next to the least violating point). When
 none is, the candidates are drawn again in a region of half the side, up to `max_shrinks` times
 (no rollout, the region's own side unchanged); if still none, the one with the smallest
