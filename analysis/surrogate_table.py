@@ -75,15 +75,15 @@ def perfect_screen(row: dict, feasible: np.ndarray, at: int) -> dict:
 
 
 def summarize(runs: pd.DataFrame, reference: str, at: int, targets: dict | None = None) -> pd.DataFrame:
-    out = []
+    out, targets = [], targets or {}
     for exp, e in runs.groupby("experiment"):
         ref = e[e["method"] == reference]
         target = float(ref[ref["budget"] == ref["budget"].max()]["phi_final"].median()) if len(ref) else np.nan
-        target = (targets or {}).get(exp, target)
+        target = targets.get(exp, target)
         for (method, budget), g in e.groupby(["method", "budget"]):
             reach = [float(np.flatnonzero(c >= target)[0] + 1) if np.any(c >= target) else np.nan for c in g["curve"]]
             row = {"experiment": exp, "method": method, "budget": budget, "runs": len(g), "target_phi": target,
-                   "target_given": exp in (targets or {}),
+                   "target_given": exp in targets,
                    "phi_at_median": quartiles(g["phi_at"])[1], "phi_final_median": quartiles(g["phi_final"])[1],
                    "rollouts_to_target_median": quartiles(reach)[1], "reached": float(np.isfinite(reach).mean()),
                    "infeasible_frac_median": quartiles(g["infeasible_frac"])[1],

@@ -133,10 +133,15 @@ class SCBOOnGP(Optimizer):
         left = max(self.budget - before, 1)
         return float(np.clip((self.target_infeasible * self.budget - infeasible) / left, 0.0, 1.0))
 
+    def _screens(self, before: int) -> bool:
+        """Whether the ask after the first `before` points is screened: a margin is set and one of
+        those points is feasible (before it SCBO's own rule leads out of an infeasible start)."""
+        return self.margin is not None and bool(self.surrogate.feasible[:before].any())
+
     def _margin(self, X) -> np.ndarray:
-        """max_j (μ_j + β σ_j) over the modelled constraints at each row (−inf without a screen, a
-        model or a feasible point)."""
-        if self.margin is None or self.surrogate.columns.size == 0 or not self.surrogate.feasible.any():
+        """max_j (μ_j + β σ_j) over the modelled constraints at each row (−inf without a screen or a
+        model)."""
+        if not self._screens(len(self.surrogate.X)) or self.surrogate.columns.size == 0:
             return np.full(len(X), -np.inf)
         _, _, mu_g, sd_g = self.surrogate.predict(X)
         return np.max(mu_g + self.margin * sd_g, axis=1)
@@ -157,7 +162,6 @@ class SCBOOnGP(Optimizer):
         self.region.update(any(beats(s.costs[i], s.violation[i], *old) for i in told))
         if self.target_infeasible is not None:
             for i in told:  # adaptive conformal inference's step, one per rollout asked under the screen
-                if not s.feasible[:i].any():
-                    continue
-                missed = float(not s.feasible[i])
-                self.margin = max(0.0, self.margin + self.margin_step * (missed - self._target(i)))
+                if self._screens(i):
+                    missed = float(not s.feasible[i])
+                    self.margin = max(0.0, self.margin + self.margin_step * (missed - self._target(i)))
