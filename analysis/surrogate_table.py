@@ -2,12 +2,16 @@
 experiments, from run folders (tables only).
 
     python analysis/surrogate_table.py DIR [--out OUT] [--reference cca] [--at 300] [--target EXPERIMENT=φ ...]
+                                       [--max-infeasible 0.1]
 
 Per experiment × method × budget, over seeds: the best feasible φ after `at` rollouts and at the
 end (median), the rollouts until the best feasible φ reaches the reference method's median final
 φ at its largest budget (median over the runs that got there, and their share), the share of
-infeasible rollouts, whether every best is feasible, and the seconds per rollout (simulation and
-the method's own), and whether the bests do the job: the hand–goal distance at T of each best
+infeasible rollouts (all of them; after the run's first feasible one, and where that one came),
+whether every best is feasible, the seconds per rollout (simulation and the method's own), the
+share of runs that meet issue 14's goal on their own (best feasible φ after `at` rollouts at or
+above the target, and at most `--max-infeasible` of those `at` rollouts infeasible), and whether
+the bests do the job: the hand–goal distance at T of each best
 (median; the worst hand where there are two) and the share of runs whose best is feasible and
 ends within the experiment's tolerance (reach_table's: 2 cm, 3 cm for the iCub; blank where the
 fitness has no goal). Writes surrogate_table.csv and .md, and surrogate_curves.png: the best
@@ -50,17 +54,22 @@ def load(root: Path, at: int, reference: str) -> pd.DataFrame:
     for _, cfg, best, ev in finished_runs(root):
         if "f_star" in best:
             continue
-        curve = ev["best_fitness"].to_numpy()
+        curve, feasible = ev["best_fitness"].to_numpy(), ev["feasible"].to_numpy(bool)
+        first = int(np.argmax(feasible)) if feasible.any() else None  # index of the first feasible rollout
         row = {"experiment": ev["experiment"].iloc[0], "method": ev["method"].iloc[0], "budget": int(cfg["budget"]),
                "seed": int(ev["seed"].iloc[0]), "curve": curve,
                "phi_at": float(curve[min(at, len(curve)) - 1]), "phi_final": float(curve[-1]),
                "best_feasible": bool(best["feasible"]), "distance_m": worst_final_error(best),
-               "infeasible_frac": float(1 - ev["feasible"].mean()), "short": False,
+               "infeasible_frac": float(1 - feasible.mean()), "short": False,
+               "infeasible_at": float(1 - feasible[:at].mean()),  # of the first `at` rollouts, the goal's share
+               "first_feasible": np.nan if first is None else float(first + 1),
+               "infeasible_after_first": (float(1 - feasible[first + 1:].mean())
+                                          if first is not None and first + 1 < len(feasible) else np.nan),
                "rollout_s": float(ev["wall_time_s"].mean()),
                "method_s": float(ev["optimizer_time_s"].mean()) if "optimizer_time_s" in ev else np.nan}
         rows.append(row)
         if row["method"] == reference:
-            rows.append(perfect_screen(row, ev["feasible"].to_numpy(bool), at))
+            rows.append(perfect_screen(row, feasible, at))
     return pd.DataFrame(rows)
 
 
@@ -71,10 +80,13 @@ def perfect_screen(row: dict, feasible: np.ndarray, at: int) -> dict:
     # a run without a feasible rollout ranks below every other (−inf), so the median stays a lower bound
     phi_at = float(curve[-1] if short else curve[at - 1]) if len(curve) else -np.inf
     return {**row, "method": row["method"] + PERFECT_SCREEN, "curve": curve, "phi_at": phi_at,
-            "infeasible_frac": 0.0, "short": short, "rollout_s": np.nan, "method_s": np.nan}
+            "infeasible_frac": 0.0, "infeasible_at": 0.0, "first_feasible": 1.0 if len(curve) else np.nan,
+            "infeasible_after_first": 0.0 if len(curve) > 1 else np.nan,
+            "short": short, "rollout_s": np.nan, "method_s": np.nan}
 
 
-def summarize(runs: pd.DataFrame, reference: str, at: int, targets: dict | None = None) -> pd.DataFrame:
+def summarize(runs: pd.DataFrame, reference: str, at: int, targets: dict | None = None,
+              max_infeasible: float = 0.1) -> pd.DataFrame:
     out, targets = [], targets or {}
     for exp, e in runs.groupby("experiment"):
         ref = e[e["method"] == reference]
@@ -87,6 +99,13 @@ def summarize(runs: pd.DataFrame, reference: str, at: int, targets: dict | None 
                    "phi_at_median": quartiles(g["phi_at"])[1], "phi_final_median": quartiles(g["phi_final"])[1],
                    "rollouts_to_target_median": quartiles(reach)[1], "reached": float(np.isfinite(reach).mean()),
                    "infeasible_frac_median": quartiles(g["infeasible_frac"])[1],
+                   "first_feasible_median": quartiles(g["first_feasible"])[1],  # over the runs with one
+                   "runs_never_feasible": int(g["first_feasible"].isna().sum()),
+                   "infeasible_after_first_median": quartiles(g["infeasible_after_first"])[1],
+                   # both halves of the goal in one run (a perfect-screen bound with fewer feasible
+                   # rollouts than `at` counts its final best, as phi_at does)
+                   "goal_met": float(((g["phi_at"] >= target) & (g["infeasible_at"] <= max_infeasible)).mean()),
+                   "max_infeasible": max_infeasible,
                    "runs_short_of_at": int(g["short"].sum()),  # the perfect-screen bound: φ at `at` is a lower bound
                    "all_best_feasible": bool(g["best_feasible"].all()),
                    "distance_median_m": quartiles(g["distance_m"])[1],  # NaN where the fitness has no goal
@@ -97,16 +116,28 @@ def summarize(runs: pd.DataFrame, reference: str, at: int, targets: dict | None 
     return pd.DataFrame(out)
 
 
+def _first_feasible(r) -> str:
+    if np.isnan(r["first_feasible_median"]):
+        return "never"
+    never = f", never in {r['runs_never_feasible']}" if r["runs_never_feasible"] else ""
+    return f"{r['first_feasible_median']:.0f}{never}"
+
+
 def markdown(summary: pd.DataFrame, reference: str, at: int) -> str:
     lines = []
     for exp, g in summary.groupby("experiment"):
+        bar = g["max_infeasible"].iloc[0]
         header = ["method", "budget", "runs", f"best φ at {at}", "best φ at the end",
-                  f"rollouts to {reference}'s median φ (runs reaching it)", "infeasible rollouts", "every best feasible",
+                  "rollouts to the target φ (runs reaching it)", "infeasible rollouts",
+                  "first feasible rollout", "infeasible after it",
+                  f"runs with the target φ at {at} and ≤ {bar:.0%} of those rollouts infeasible", "every best feasible",
                   "best's distance at T, median", "feasible and within tolerance", "s per rollout: simulation + method"]
         rows = [[r["method"], str(r["budget"]), str(r["runs"]),
                  ("≥ " if r["runs_short_of_at"] else "") + f"{r['phi_at_median']:.4f}", f"{r['phi_final_median']:.4f}",
                  (f"{r['rollouts_to_target_median']:.0f} ({r['reached']:.0%})" if r["reached"] > 0 else "never (0%)"),
-                 f"{r['infeasible_frac_median']:.0%}", "yes" if r["all_best_feasible"] else "no",
+                 f"{r['infeasible_frac_median']:.0%}", _first_feasible(r),
+                 "" if np.isnan(r["infeasible_after_first_median"]) else f"{r['infeasible_after_first_median']:.1%}",
+                 f"{r['goal_met']:.0%}", "yes" if r["all_best_feasible"] else "no",
                  "" if np.isnan(r["distance_median_m"]) else f"{r['distance_median_m']:.3f} m",
                  "" if np.isnan(r["within_tolerance"]) else f"{r['within_tolerance']:.0%}",
                  "" if np.isnan(r["rollout_s"]) else f"{r['rollout_s']:.3f} + {r['method_s']:.3f}"] for _, r in g.iterrows()]
@@ -154,7 +185,11 @@ def main(argv=None) -> int:
     ap.add_argument("--at", type=int, default=300)
     ap.add_argument("--target", action="append", default=[], metavar="EXPERIMENT=PHI",
                     help="the reference φ of an experiment, instead of its reference runs' median")
+    ap.add_argument("--max-infeasible", type=float, default=0.1, metavar="SHARE",
+                    help="the goal's largest share of infeasible rollouts among the first `at` (default 0.1)")
     args = ap.parse_args(argv)
+    if not 0 <= args.max_infeasible <= 1:
+        ap.error(f"--max-infeasible {args.max_infeasible}: expected a share in [0, 1]")
     targets = {}
     for item in args.target:
         exp, _, value = item.partition("=")
@@ -168,7 +203,7 @@ def main(argv=None) -> int:
     if runs.empty:
         print(f"surrogate_table: no finished robot runs below {args.dir}", file=sys.stderr)
         return 1
-    summary = summarize(runs, args.reference, args.at, targets)
+    summary = summarize(runs, args.reference, args.at, targets, args.max_infeasible)
     text = markdown(summary, args.reference, args.at)
     save_csv(summary, out / "surrogate_table.csv", text)
     curves_figure(runs, out / "surrogate_curves.png")

@@ -163,7 +163,9 @@ def test_surrogate_table_numbers_and_curves(tmp_path):
     assert s.loc["cca_gp", "rollouts_to_target_median"] == pytest.approx(3) and s.loc["cca_gp", "reached"] == 0.5
     assert s.loc["cca", "distance_median_m"] == pytest.approx(0.03) and s.loc["cca", "within_tolerance"] == 0.5
     assert s.loc["cca_gp", "distance_median_m"] == pytest.approx(0.1505) and s.loc["cca_gp", "within_tolerance"] == 0.5
-    assert "| cca_gp | 4 | 2 | -0.7000 | -0.5700 | 3 (50%) | 0% | yes | 0.150 m | 50% |" in res.stdout
+    # first feasible rollout 1 (the NaN best is a run's own first value), none after it infeasible,
+    # and no run has the target by rollout 2
+    assert "| cca_gp | 4 | 2 | -0.7000 | -0.5700 | 3 (50%) | 0% | 1 | 0.0% | 0% | yes | 0.150 m | 50% |" in res.stdout
     assert (tmp_path / "surrogate_curves.png").stat().st_size > 10_000
 
 
@@ -209,4 +211,37 @@ def test_surrogate_table_bounds_what_a_perfect_screen_could_give_the_reference(t
     assert bound["rollouts_to_target_median"] == pytest.approx(1.5) and bound["reached"] == pytest.approx(2 / 3)
     assert s.loc["cca", "rollouts_to_target_median"] == pytest.approx(6)
     assert s.loc["cca", "infeasible_frac_median"] == pytest.approx(4 / 6)  # of 2/6, 4/6, 5/6
-    assert "| cca, perfect screen | 4 | 3 | ≥ -0.2500 | -0.2500 | 2 (67%) | 0% | yes |" in res.stdout
+    # seeds 2 and 3 have the target by their 2nd feasible rollout (seed 3: a lower bound, its final best)
+    assert bound["goal_met"] == pytest.approx(2 / 3) and s.loc["cca", "goal_met"] == 0  # cca: 1-4 of 2 infeasible
+    assert s.loc["cca", "first_feasible_median"] == pytest.approx(2)  # of 1, 2, 6
+    assert s.loc["cca", "infeasible_after_first_median"] == pytest.approx((2 / 5 + 3 / 4) / 2)  # seed 3: none after
+    assert "| cca, perfect screen | 4 | 3 | ≥ -0.2500 | -0.2500 | 2 (67%) | 0% | 1 | 0.0% | 67% | yes |" in res.stdout
+
+
+def test_surrogate_table_counts_the_runs_that_meet_both_halves_of_the_goal(tmp_path):
+    """Target −0.25 after at = 4 rollouts. Seed 1: first feasible at 3, then 1 of 3 infeasible, 2 of
+    its first 4 infeasible (the goal's φ, not its share); seed 2: feasible from 1, none of its first
+    4 infeasible and −0.2 by then (the goal met), then 1 of 5 infeasible; seed 3: never feasible."""
+    root = tmp_path / "runs"
+    write_run(root, "s_1", experiment="jaco_wall", method="scbo_gp", fitness=-0.2, feasible=True, final_errors=[0.01],
+              seed=1, best_so_far=[np.nan, np.nan, -0.5, -0.2, -0.2, -0.2], rollout_feasible=[0, 0, 1, 1, 0, 1])
+    write_run(root, "s_2", experiment="jaco_wall", method="scbo_gp", fitness=-0.1, feasible=True, final_errors=[0.01],
+              seed=2, best_so_far=[-0.3, -0.3, -0.2, -0.2, -0.2, -0.1], rollout_feasible=[1, 1, 1, 1, 0, 1])
+    write_run(root, "s_3", experiment="jaco_wall", method="scbo_gp", fitness=-0.9, feasible=False, final_errors=[0.3],
+              seed=3, best_so_far=[np.nan] * 6, rollout_feasible=[0] * 6)
+    script = [sys.executable, str(ROOT / "analysis" / "surrogate_table.py"), str(root), "--at", "4",
+              "--target", "jaco_wall=-0.25", "--out", str(tmp_path)]
+    res = subprocess.run(script, capture_output=True, text=True, timeout=120)
+    assert res.returncode == 0, res.stderr
+    r = pd.read_csv(tmp_path / "surrogate_table.csv").set_index("method").loc["scbo_gp"]
+    assert r["first_feasible_median"] == pytest.approx(2) and r["runs_never_feasible"] == 1  # of 3 and 1
+    assert r["infeasible_after_first_median"] == pytest.approx((1 / 3 + 1 / 5) / 2)
+    assert r["goal_met"] == pytest.approx(1 / 3) and r["max_infeasible"] == pytest.approx(0.1)
+    assert "| 2, never in 1 | 26.7% | 33% |" in res.stdout
+    assert "≤ 10% of those rollouts infeasible" in res.stdout
+    looser = subprocess.run(script + ["--max-infeasible", "0.5"], capture_output=True, text=True, timeout=120)
+    assert looser.returncode == 0, looser.stderr
+    assert pd.read_csv(tmp_path / "surrogate_table.csv")["goal_met"].iloc[0] == pytest.approx(2 / 3)  # seed 1: 2 of 4
+    bad = subprocess.run(script + ["--max-infeasible", "2"], capture_output=True, text=True, timeout=120)
+    assert bad.returncode == 2 and "--max-infeasible 2.0: expected a share in [0, 1]" in bad.stderr
+    assert "Traceback" not in bad.stderr
