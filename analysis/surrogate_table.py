@@ -104,7 +104,8 @@ def summarize(runs: pd.DataFrame, reference: str, at: int, targets: dict | None 
                    "infeasible_after_first_median": quartiles(g["infeasible_after_first"])[1],
                    # both halves of the goal in one run (a perfect-screen bound with fewer feasible
                    # rollouts than `at` counts its final best, as phi_at does)
-                   "goal_met": float(((g["phi_at"] >= target) & (g["infeasible_at"] <= max_infeasible)).mean()),
+                   "goal_met": (float(((g["phi_at"] >= target) & (g["infeasible_at"] <= max_infeasible)).mean())
+                                if np.isfinite(target) else np.nan),  # no reference runs and no --target: no goal
                    "max_infeasible": max_infeasible,
                    "runs_short_of_at": int(g["short"].sum()),  # the perfect-screen bound: φ at `at` is a lower bound
                    "all_best_feasible": bool(g["best_feasible"].all()),
@@ -134,15 +135,18 @@ def markdown(summary: pd.DataFrame, reference: str, at: int) -> str:
                   "best's distance at T, median", "feasible and within tolerance", "s per rollout: simulation + method"]
         rows = [[r["method"], str(r["budget"]), str(r["runs"]),
                  ("≥ " if r["runs_short_of_at"] else "") + f"{r['phi_at_median']:.4f}", f"{r['phi_final_median']:.4f}",
-                 (f"{r['rollouts_to_target_median']:.0f} ({r['reached']:.0%})" if r["reached"] > 0 else "never (0%)"),
+                 ("" if np.isnan(r["target_phi"]) else
+                  f"{r['rollouts_to_target_median']:.0f} ({r['reached']:.0%})" if r["reached"] > 0 else "never (0%)"),
                  f"{r['infeasible_frac_median']:.0%}", _first_feasible(r),
                  "" if np.isnan(r["infeasible_after_first_median"]) else f"{r['infeasible_after_first_median']:.1%}",
-                 f"{r['goal_met']:.0%}", "yes" if r["all_best_feasible"] else "no",
+                 "" if np.isnan(r["goal_met"]) else f"{r['goal_met']:.0%}", "yes" if r["all_best_feasible"] else "no",
                  "" if np.isnan(r["distance_median_m"]) else f"{r['distance_median_m']:.3f} m",
                  "" if np.isnan(r["within_tolerance"]) else f"{r['within_tolerance']:.0%}",
                  "" if np.isnan(r["rollout_s"]) else f"{r['rollout_s']:.3f} + {r['method_s']:.3f}"] for _, r in g.iterrows()]
-        title = (f"{exp} (target φ, given: {g['target_phi'].iloc[0]:.4f})" if g["target_given"].iloc[0] else
-                 f"{exp} ({reference}'s median final φ at its largest budget: {g['target_phi'].iloc[0]:.4f})")
+        target = g["target_phi"].iloc[0]
+        title = (f"{exp} (target φ, given: {target:.4f})" if g["target_given"].iloc[0] else
+                 f"{exp} (no target: no {reference} runs and no --target)" if np.isnan(target) else
+                 f"{exp} ({reference}'s median final φ at its largest budget: {target:.4f})")
         lines += markdown_section(title, header, rows)
     return "\n".join(lines) + "\nmedians over seeds"
 

@@ -163,7 +163,7 @@ def test_surrogate_table_numbers_and_curves(tmp_path):
     assert s.loc["cca_gp", "rollouts_to_target_median"] == pytest.approx(3) and s.loc["cca_gp", "reached"] == 0.5
     assert s.loc["cca", "distance_median_m"] == pytest.approx(0.03) and s.loc["cca", "within_tolerance"] == 0.5
     assert s.loc["cca_gp", "distance_median_m"] == pytest.approx(0.1505) and s.loc["cca_gp", "within_tolerance"] == 0.5
-    # first feasible rollout 1 (the NaN best is a run's own first value), none after it infeasible,
+    # first feasible rollout 1 (the fixture marks every rollout feasible), none after it infeasible,
     # and no run has the target by rollout 2
     assert "| cca_gp | 4 | 2 | -0.7000 | -0.5700 | 3 (50%) | 0% | 1 | 0.0% | 0% | yes | 0.150 m | 50% |" in res.stdout
     assert (tmp_path / "surrogate_curves.png").stat().st_size > 10_000
@@ -182,6 +182,13 @@ def test_surrogate_table_takes_a_given_target_where_the_reference_runs_are_elsew
     assert s.loc["cca_gp", "target_phi"] == -0.5 and bool(s.loc["cca_gp", "target_given"])
     assert s.loc["cca_gp", "rollouts_to_target_median"] == pytest.approx(3) and s.loc["cca_gp", "reached"] == 1.0  # 2 and 4
     assert "### jaco_wall (target φ, given: -0.5000)" in res.stdout
+    # without it there is no target (no cca runs here): no rollouts to it and no goal, blank, not 0 %
+    res = subprocess.run(script, capture_output=True, text=True, timeout=120)
+    assert res.returncode == 0, res.stderr
+    s = pd.read_csv(tmp_path / "surrogate_table.csv").set_index("method")
+    assert np.isnan(s.loc["cca_gp", "target_phi"]) and np.isnan(s.loc["cca_gp", "goal_met"])
+    assert "| cca_gp | 4 | 2 | -0.7000 | -0.3450 |  | 0% | 1 | 0.0% |  | yes |" in res.stdout
+    assert "### jaco_wall (no target: no cca runs and no --target)" in res.stdout
     bad = subprocess.run(script + ["--target", "jaco_wall"], capture_output=True, text=True, timeout=120)
     assert bad.returncode == 2 and "--target 'jaco_wall': expected EXPERIMENT=PHI, PHI a number" in bad.stderr
     assert "Traceback" not in bad.stderr
@@ -212,7 +219,8 @@ def test_surrogate_table_bounds_what_a_perfect_screen_could_give_the_reference(t
     assert s.loc["cca", "rollouts_to_target_median"] == pytest.approx(6)
     assert s.loc["cca", "infeasible_frac_median"] == pytest.approx(4 / 6)  # of 2/6, 4/6, 5/6
     # seeds 2 and 3 have the target by their 2nd feasible rollout (seed 3: a lower bound, its final best)
-    assert bound["goal_met"] == pytest.approx(2 / 3) and s.loc["cca", "goal_met"] == 0  # cca: 1-4 of 2 infeasible
+    # cca: 1, 1 and 2 of its first 2 rollouts infeasible, over the 10 % in every seed
+    assert bound["goal_met"] == pytest.approx(2 / 3) and s.loc["cca", "goal_met"] == 0
     assert s.loc["cca", "first_feasible_median"] == pytest.approx(2)  # of 1, 2, 6
     assert s.loc["cca", "infeasible_after_first_median"] == pytest.approx((2 / 5 + 3 / 4) / 2)  # seed 3: none after
     assert "| cca, perfect screen | 4 | 3 | ≥ -0.2500 | -0.2500 | 2 (67%) | 0% | 1 | 0.0% | 67% | yes |" in res.stdout
