@@ -87,7 +87,7 @@ def test_an_import_with_side_effects_is_not_even_imported(monkeypatch, capsys, t
     (["hydra/sweeper=optuna", "+hydra.sweeper.custom_search_space=os.system"],
      "hydra.sweeper.custom_search_space='os.system': not an allowed target"),
     (["hydra/launcher=submitit_local", f"+hydra.launcher.setup=[touch {S}]"],
-     "hydra.launcher.setup=['touch PWNED']: shell lines from a config are run only when WBOPT_ALLOW_SETUP=1"),
+     "hydra.launcher.setup=['touch PWNED']: shell lines and scheduler options from a config are used only when WBOPT_ALLOW_SETUP=1"),
 ])
 def test_plugin_settings_that_would_run_code_are_refused(monkeypatch, capsys, tmp_path, args, key):
     pytest.importorskip("hydra_plugins.hydra_optuna_sweeper")

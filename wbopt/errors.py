@@ -15,3 +15,12 @@ class NumericalFailure(RuntimeError):
     A rollout that meets one, a LinAlgError or an ArithmeticError ends as "failed" with the
     reason; any other exception in a task or controller is a programming error and is raised.
     """
+
+
+class ConfigFileError(ConfigError):
+    """A config file (or a command-line override) that cannot be read as a config: the message
+    names the file and what is wrong with it, not a key's value."""
+
+    def __init__(self, where: str, problem: str):
+        ValueError.__init__(self, f"{where}: {problem}")
+        self.key, self.value, self.problem = where, None, problem

@@ -104,6 +104,15 @@ def _report_failed_jobs(log: Path) -> int:
     return 0
 
 
+def _stop_joblib_workers() -> None:
+    """The joblib launcher's idle loky workers, stopped as loky stops them: killed by the reaper
+    instead, they would leave their semaphores for the resource tracker to report as leaked."""
+    loky = sys.modules.get("joblib.externals.loky.reusable_executor")
+    executor = getattr(loky, "_executor", None)
+    if executor is not None:
+        executor.shutdown(wait=True)
+
+
 def main() -> None:
     argv = sys.argv[1:]
     parser, args = parse_args(argv)
@@ -117,11 +126,12 @@ def main() -> None:
     os.environ[JOB_LOG_ENV] = str(log)
     from wbopt.run.lifetime import start_reaper
 
-    reaper = start_reaper()  # kills what this process started if it dies (kill -9 included)
+    reaper = start_reaper(cleanup=log)  # kills what this process started if it dies (kill -9 included)
     try:
         _hydra_main()
         code = _report_failed_jobs(log)
     finally:
+        _stop_joblib_workers()
         shutil.rmtree(log, ignore_errors=True)
         if reaper is not None:
             reaper.stdin.close()  # a normal end: the reaper stops whatever is left, then exits

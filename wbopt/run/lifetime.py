@@ -13,6 +13,7 @@ from __future__ import annotations
 
 import os
 import select
+import shutil
 import signal
 import subprocess
 import sys
@@ -85,14 +86,27 @@ def _descendants(root: int, table: dict) -> dict[int, str]:
     return found
 
 
-def reap(root: int, before: dict[int, str], period: float = 0.2) -> None:
+def _is_resource_tracker(pid: int) -> bool:
+    """A multiprocessing/loky resource tracker: it ends by itself once the processes that hold its
+    pipe are gone, after freeing what they left; killed first, the command's exit handlers find it
+    dead, relaunch it, and the new one prints a KeyError traceback for every resource it never saw."""
+    try:
+        with open(f"/proc/{pid}/cmdline", "rb") as fh:
+            return b"resource_tracker" in fh.read()
+    except OSError:
+        return False
+
+
+def reap(root: int, before: dict[int, str], period: float = 0.2, cleanup: str | None = None) -> None:
     """Record root's descendants until stdin closes, then SIGKILL those still alive (same start
-    time), except those it had when it started the reaper (`before`)."""
+    time), except those it had when it started the reaper (`before`); then remove the folder
+    `cleanup` (the command's temporary folder, which a killed command cannot remove itself)."""
     known: dict[int, str] = {}
     while not select.select([sys.stdin], [], [], period)[0] or sys.stdin.read(1):  # until EOF
         known.update(_descendants(root, _processes()))
     known.update(_descendants(root, _processes()))
-    known = {pid: start for pid, start in known.items() if before.get(pid) != start and pid != os.getpid()}
+    known = {pid: start for pid, start in known.items()
+             if before.get(pid) != start and pid != os.getpid() and not _is_resource_tracker(pid)}
     table = _processes()
     for pid, start in known.items():
         if pid in table and table[pid][1] == start:
@@ -100,16 +114,20 @@ def reap(root: int, before: dict[int, str], period: float = 0.2) -> None:
                 os.kill(pid, signal.SIGKILL)
             except ProcessLookupError:
                 pass
+    if cleanup:
+        shutil.rmtree(cleanup, ignore_errors=True)
 
 
-def start_reaper():
-    """The reaper for this process (Linux; None elsewhere)."""
+def start_reaper(cleanup: str | os.PathLike | None = None):
+    """The reaper for this process (Linux; None elsewhere); `cleanup`: a folder it removes at the end."""
     if not os.path.isdir("/proc"):
         return None
     before = ",".join(f"{pid}:{start}" for pid, start in _descendants(os.getpid(), _processes()).items())
-    return subprocess.Popen([sys.executable, "-m", "wbopt.run.lifetime", str(os.getpid()), before],
+    return subprocess.Popen([sys.executable, "-m", "wbopt.run.lifetime", str(os.getpid()), before,
+                             str(cleanup or "")],
                             stdin=subprocess.PIPE, start_new_session=True)  # a Ctrl-C here is not its
 
 
 if __name__ == "__main__":
-    reap(int(sys.argv[1]), {int(pid): start for pid, start in (item.split(":") for item in sys.argv[2].split(",") if item)})
+    reap(int(sys.argv[1]), {int(pid): start for pid, start in (item.split(":") for item in sys.argv[2].split(",") if item)},
+         cleanup=sys.argv[3] if len(sys.argv) > 3 else None)

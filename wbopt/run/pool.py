@@ -54,6 +54,11 @@ class EvaluationPool:
         import os
 
         self.workers = int(workers)
+        if multiprocessing.get_start_method(allow_none=True) not in (None, *multiprocessing.get_all_start_methods()):
+            # Inside a loky worker (hydra/launcher=joblib) the global start method is "loky", which a
+            # spawned child cannot set: it would die before running any code. The pool's own
+            # context is spawn either way; the global one only reaches the children's start-up.
+            multiprocessing.set_start_method("spawn", force=True)
         self.executor = ProcessPoolExecutor(self.workers, mp_context=multiprocessing.get_context("spawn"),
                                             initializer=_start_worker, initargs=(config, os.getpid()))
 

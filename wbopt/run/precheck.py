@@ -17,6 +17,9 @@ import re
 
 from omegaconf import DictConfig, OmegaConf, open_dict
 
+from wbopt.errors import ConfigFileError
+from wbopt.run.config_size import MAX_JOBS, check_config_tree, check_overrides, search_path_folders, sweep_size
+
 CONFIG_PATH = "pkg://wbopt.conf"
 CONFIG_NAME = "config"
 BASIC_SWEEPER = "hydra._internal.core_plugins.basic_sweeper.BasicSweeper"
@@ -54,16 +57,24 @@ def _check_output_dir(cfg: DictConfig, multirun: bool) -> None:
     from hydra.core.hydra_config import HydraConfig
 
     from wbopt.errors import ConfigError
-    from wbopt.run.runner import foreign_folder, hydra_entries
+    from wbopt.run.runner import foreign_folder, hydra_entries, link_below, unwritable
 
     HydraConfig.instance().set_config(cfg)
+    root = None
     try:
         key = "hydra.sweep.subdir" if multirun else "hydra.run.dir"
         folder = os.path.join(cfg.hydra.sweep.dir, cfg.hydra.sweep.subdir) if multirun else cfg.hydra.run.dir
+        root = cfg.hydra.sweep.dir if multirun else None
     except Exception:  # noqa: BLE001 - a value known only when the job runs: the runner checks it then
         return
+    link = link_below(folder, root)
+    if link is not None:
+        raise ConfigError(key, folder, f"holds a symbolic link ({link}): wbopt and Hydra write no file through one")
     if foreign_folder(folder, hydra_entries(cfg.hydra.get("output_subdir"), cfg.hydra.job.name)):
         raise ConfigError(key, folder, "is a non-empty folder that is not a wbopt run")
+    problem = unwritable(root if multirun else folder)
+    if problem is not None:
+        raise ConfigError(key, folder, problem)
 
 
 def _task_config(cfg: DictConfig) -> DictConfig:
@@ -86,7 +97,11 @@ def _sweep_jobs(master: DictConfig, parser_factory) -> list[list[str]] | None:
         return None
     params = [f"{k}={v}" for k, v in (sweeper.get("params") or {}).items()]
     task = list(OmegaConf.to_container(master.hydra.overrides.task, resolve=False))
-    return BasicSweeper.split_arguments(parser_factory().parse_overrides(params + task), None)[0]
+    parsed = parser_factory().parse_overrides(params + task)
+    jobs = sweep_size(parsed)
+    if jobs > MAX_JOBS:  # before listing them: range(1, 10**9) would fill the memory
+        raise ConfigFileError("the sweep", f"{jobs} jobs (at most {MAX_JOBS} per command)")
+    return BasicSweeper.split_arguments(parsed, None)[0]
 
 
 def job_configs(args: argparse.Namespace):
@@ -97,6 +112,9 @@ def job_configs(args: argparse.Namespace):
     from hydra.types import RunMode
 
     config_name = args.config_name or CONFIG_NAME
+    check_overrides(args.overrides)  # sizes first: what Hydra parses and composes is bounded
+    for folder in search_path_folders(args.config_dir, config_name, args.overrides):
+        check_config_tree(folder)
     GlobalHydra.instance().clear()
     try:
         hydra = Hydra.create_main_hydra2(task_name="app", config_search_path=_search_path(args.config_dir))

@@ -5,6 +5,7 @@ from __future__ import annotations
 import hashlib
 import json
 import logging
+import os
 import time
 import traceback
 from pathlib import Path
@@ -91,10 +92,69 @@ def foreign_folder(out_dir: Path, entries: frozenset = HYDRA_ENTRIES) -> bool:
                for e in out_dir.iterdir())  # .status.json.*.tmp: a run writing its first status
 
 
+MIN_FREE_BYTES = 16 * 2**20  # a run's tables, figures and video; less: refused before it starts
+MAX_SCANNED = 10_000  # entries of a run folder looked at for links
+
+
+def link_below(folder, root=None) -> str | None:
+    """The first symbolic link at or inside `folder` (and, given the sweep folder `root`, on the way
+    from it down to `folder`, or as its multirun.yaml/.submitit), or None: a file written through a
+    link lands outside the run folder, so wbopt refuses folders that hold one."""
+    folder = Path(folder)
+    if root is not None:
+        root = Path(root)
+        for name in ("multirun.yaml", ".submitit"):
+            if (root / name).is_symlink():
+                return str(root / name)
+        try:
+            parts = folder.relative_to(root).parts
+        except ValueError:
+            parts = ()
+        for i in range(1, len(parts) + 1):
+            if (root.joinpath(*parts[:i])).is_symlink():
+                return str(root.joinpath(*parts[:i]))
+    if folder.is_symlink():
+        return str(folder)
+    if not folder.is_dir():
+        return None
+    pending, seen = [folder], 0
+    while pending:
+        with os.scandir(pending.pop()) as entries:
+            for entry in entries:
+                seen += 1
+                if entry.is_symlink():
+                    return entry.path
+                if entry.is_dir(follow_symlinks=False) and seen < MAX_SCANNED:
+                    pending.append(Path(entry.path))
+    return None
+
+
+def unwritable(folder) -> str | None:
+    """Why a run could not write `folder` (read-only, no permission, too little free space), or None."""
+    existing = Path(os.path.abspath(folder))
+    while not existing.exists() and existing != existing.parent:
+        existing = existing.parent
+    if not existing.is_dir():
+        return f"cannot be created: {existing} is not a folder"
+    stat = os.statvfs(existing)
+    if stat.f_flag & os.ST_RDONLY:
+        return f"is on a read-only file system ({existing})"
+    if not os.access(existing, os.W_OK | os.X_OK):
+        return f"cannot be written ({existing}: permission denied)"
+    free = stat.f_bavail * stat.f_frsize
+    if free < MIN_FREE_BYTES:
+        return f"has {free / 2**20:.1f} MiB free on its disk; a run needs at least {MIN_FREE_BYTES // 2**20} MiB"
+    return None
+
+
 def _run_job(cfg: DictConfig, out_dir: Path, controller: str | None, entries: frozenset) -> str:
     out_dir = Path(out_dir)
     if foreign_folder(out_dir, entries):
         log.error(f"error: {out_dir} is a non-empty folder that is not a wbopt run; choose another hydra.run.dir")
+        return "failed"
+    link = link_below(out_dir)
+    if link is not None:  # the command's pre-check refuses these; this guards the Python entry too
+        log.error(f"error: {out_dir} holds a symbolic link ({link}); wbopt writes no file through one")
         return "failed"
     out_dir.mkdir(parents=True, exist_ok=True)
     # One process per run folder: a second sweep over the same folders skips the runs another

@@ -147,7 +147,16 @@ def _check_logging(node: dict, path: str) -> None:
                 raise ConfigError(key, value, f"a log file must be a plain name in {LOG_FILE_PREFIX}")
 
 
-ENV_FORBIDDEN = re.compile(r"^(LD_|PYTHON|DYLD_)|^WBOPT_TARGETS$")
+_THREADS = re.compile(r"[1-9][0-9]{0,3}")
+# The variables a config may set for its jobs (hydra.job.env_set), each with the values it may
+# take: thread counts and the off-screen renderer. Any other variable may make a library load or
+# run a program (library and plugin paths, the ffmpeg, compiler or GL vendor files, TMPDIR, PATH),
+# so an allow-list, not a deny-list.
+ENV_ALLOWED = {
+    "OMP_NUM_THREADS": _THREADS, "OPENBLAS_NUM_THREADS": _THREADS, "MKL_NUM_THREADS": _THREADS,
+    "NUMEXPR_NUM_THREADS": _THREADS, "VECLIB_MAXIMUM_THREADS": _THREADS, "NUMBA_NUM_THREADS": _THREADS,
+    "MUJOCO_GL": re.compile(r"egl|osmesa|glfw|disable"), "PYOPENGL_PLATFORM": re.compile(r"egl|osmesa|glx"),
+}
 # An interpolation in the parts of `hydra` that Hydra instantiates or hands to logging may only
 # refer to other hydra keys or the time: `${oc.decode:…}`, `${oc.create:…}` could build a node
 # (a `_target_`, a `()` factory) that no check would see.
@@ -180,23 +189,119 @@ def check_hydra_node(hydra: DictConfig) -> None:
             if name == "_target_" and key != f"hydra.{part}._target_":
                 if not (isinstance(value, str) and SWEEPER_CLASS.fullmatch(value)):
                     check_target(value, key)
-        if node.get("custom_search_space") is not None:  # a callable the optuna sweeper imports and calls
-            check_target(node["custom_search_space"], f"hydra.{part}.custom_search_space")
-        if node.get("setup") and os.environ.get(SETUP_ENV) != "1":  # shell lines submitit runs on the cluster
-            raise ConfigError(f"hydra.{part}.setup", node["setup"],
-                              f"shell lines from a config are run only when {SETUP_ENV}=1 is set")
+        if node:
+            _check_plugin(node, part)
     for key, name, value in _plain_walk(plain.get("callbacks") or {}, "hydra.callbacks"):
         if name == "_target_":
             check_target(value, key)
     for part in ("job_logging", "hydra_logging"):
         _check_logging(plain.get(part) or {}, f"hydra.{part}")
     env = (plain.get("job") or {}).get("env_set") or {}
-    for name in env:
-        if ENV_FORBIDDEN.search(str(name)):
-            raise ConfigError(f"hydra.job.env_set.{name}", env[name], "may not be set from a config")
+    for name, value in env.items():
+        pattern = ENV_ALLOWED.get(str(name))
+        if pattern is None:
+            raise ConfigError(f"hydra.job.env_set.{name}", value,
+                              f"may not be set from a config (allowed: {', '.join(sorted(ENV_ALLOWED))})")
+        if not pattern.fullmatch(str(value)):
+            raise ConfigError(f"hydra.job.env_set.{name}", value, f"must match {pattern.pattern}")
     subdir = plain.get("output_subdir")
     if subdir is not None and (not isinstance(subdir, str) or subdir.startswith("/") or ".." in subdir.split("/")):
         raise ConfigError("hydra.output_subdir", subdir, "must be a relative folder inside the run folder")
     for key, name, value in _plain_walk(plain, "hydra"):
         if name == "_target_" and key.split(".")[1].split("[")[0] not in ("launcher", "sweeper", "callbacks"):
             check_target(value, key)
+
+
+# What each key of the plugins wbopt runs with may hold, by kind: a key that names a path, a URL
+# or code is checked like hydra.run.dir; shell lines and scheduler options only with SETUP_ENV=1.
+# A plugin class or key not listed here is refused (installed plugins are not all known to be safe).
+_INT, _NUM, _BOOL, _ANY = "int", "number", "bool", "any"
+_SBATCH = re.compile(r"[A-Za-z0-9_.,:|&!=+@%*-]{0,200}")  # one sbatch option's value: no space, quote or newline
+_SUBMITIT = {"submitit_folder": "sweep_path", "timeout_min": _INT, "cpus_per_task": _INT, "gpus_per_node": _INT,
+             "tasks_per_node": _INT, "mem_gb": _INT, "nodes": _INT, "name": "name", "stderr_to_stdout": _BOOL}
+PLUGIN_KEYS = {
+    "hydra._internal.core_plugins.basic_launcher.BasicLauncher": {},
+    "hydra_plugins.hydra_joblib_launcher.joblib_launcher.JoblibLauncher": {
+        "n_jobs": _INT, "backend": ("loky", "multiprocessing", None), "prefer": ("processes",),
+        "require": (None,), "verbose": _INT, "timeout": _NUM, "pre_dispatch": "pre_dispatch", "batch_size": "batch_size",
+        "temp_folder": (None,), "max_nbytes": "nbytes", "mmap_mode": ("r", "r+", "c", "w+", None)},
+    "hydra_plugins.hydra_submitit_launcher.submitit_launcher.LocalLauncher": _SUBMITIT,
+    "hydra_plugins.hydra_submitit_launcher.submitit_launcher.SlurmLauncher": {
+        **_SUBMITIT, **{k: "sbatch" for k in ("partition", "qos", "comment", "constraint", "exclude", "gres",
+                                                "mem_per_gpu", "mem_per_cpu", "account")},
+        "cpus_per_gpu": _INT, "gpus_per_task": _INT, "signal_delay_s": _INT, "max_num_timeout": _INT,
+        "array_parallelism": _INT, "additional_parameters": "setup", "setup": "setup"},
+    "hydra._internal.core_plugins.basic_sweeper.BasicSweeper": {"max_batch_size": _INT, "params": _ANY},
+    "hydra_plugins.hydra_optuna_sweeper.optuna_sweeper.OptunaSweeper": {
+        "sampler": _ANY, "direction": _ANY, "storage": "storage", "study_name": "name", "n_trials": _INT,
+        "n_jobs": _INT, "max_failure_rate": _NUM, "search_space": _ANY, "params": _ANY,
+        "custom_search_space": "code"},
+}
+SWEEP_PREFIX = "${hydra.sweep.dir}/"
+STORAGE_PREFIX = "sqlite:///" + SWEEP_PREFIX
+_PLAIN_PATH = re.compile(r"[A-Za-z0-9_.%,=+-]+(/[A-Za-z0-9_.%,=+-]+)*")  # relative, no interpolation
+_NBYTES = re.compile(r"[0-9]{1,12}[KMG]?")
+
+
+def _sweep_relative(value, prefix: str) -> bool:
+    """A path inside the sweep folder: `prefix` then plain relative components, none of them '..'."""
+    if not isinstance(value, str) or not value.startswith(prefix):
+        return False
+    rest = value[len(prefix):].replace("${hydra.job.name}", "job").replace("${hydra.job.num}", "0")
+    return bool(_PLAIN_PATH.fullmatch(rest)) and ".." not in rest.split("/")
+
+
+def _check_plugin(node: dict, part: str) -> None:
+    target = node.get("_target_")
+    if target is not None and target not in PLUGIN_KEYS and not _user_allows(target, user_allowed()):
+        known = ", ".join(sorted(t.rsplit(".", 1)[-1] for t in PLUGIN_KEYS))
+        raise ConfigError(f"hydra.{part}._target_", target,
+                          f"not a plugin wbopt knows ({known}); allow it through {ENV_VAR} to use it")
+    kinds = PLUGIN_KEYS.get(target)
+    if kinds is None:  # a plugin the user allowed: its keys are the user's business
+        return
+    for name, value in node.items():
+        key = f"hydra.{part}.{name}"
+        if name == "_target_":
+            continue
+        if name not in kinds:
+            raise ConfigError(key, value, f"unknown key (allowed: {', '.join(sorted(kinds))})")
+        _check_plugin_value(key, value, kinds[name])
+
+
+def _check_plugin_value(key: str, value, kind) -> None:
+    def fail(reason: str):
+        raise ConfigError(key, value, reason)
+
+    if isinstance(value, str) and "${" in value and kind not in ("sweep_path", "storage", "name"):
+        if not PLAIN_REFERENCE.fullmatch(value):
+            fail("may only refer to one hydra key here")
+        return  # a hydra key's value: itself checked where it is set
+    if isinstance(kind, tuple):
+        if value not in kind:
+            fail(f"must be one of {', '.join(map(str, kind))}")
+    elif kind == _INT and value is not None and (isinstance(value, bool) or not isinstance(value, int)):
+        fail("must be an integer")
+    elif kind == _NUM and value is not None and (isinstance(value, bool) or not isinstance(value, (int, float))):
+        fail("must be a number")
+    elif kind == _BOOL and not isinstance(value, bool):
+        fail("must be true or false")
+    elif kind == "name" and value is not None and not (SAFE_NAME.fullmatch(str(value))
+                                                       or value == "${hydra.job.name}"):
+        fail("must be a plain name")
+    elif kind == "sbatch" and value is not None and not (isinstance(value, str) and _SBATCH.fullmatch(value)):
+        fail(f"must match {_SBATCH.pattern}")
+    elif kind == "sweep_path" and not _sweep_relative(value, SWEEP_PREFIX):
+        fail(f"must be a folder inside the sweep folder ({SWEEP_PREFIX}…)")
+    elif kind == "storage" and value is not None and not _sweep_relative(value, STORAGE_PREFIX):
+        fail(f"must be null (in memory) or a SQLite file inside the sweep folder ({STORAGE_PREFIX}…)")
+    elif kind == "pre_dispatch" and not re.fullmatch(r"all|[0-9]{1,4}|([0-9]{1,4}\*)?n_jobs", str(value)):
+        fail("must be all, a count, n_jobs or k*n_jobs (joblib evaluates it)")
+    elif kind == "batch_size" and value != "auto" and (isinstance(value, bool) or not isinstance(value, int)):
+        fail("must be auto or an integer")
+    elif kind == "nbytes" and value is not None and not _NBYTES.fullmatch(str(value)):
+        fail(f"must be null or match {_NBYTES.pattern}")
+    elif kind == "code" and value is not None:
+        check_target(value, key)  # a callable the sweeper imports and calls
+    elif kind == "setup" and value and os.environ.get(SETUP_ENV) != "1":  # run by the scheduler
+        fail(f"shell lines and scheduler options from a config are used only when {SETUP_ENV}=1 is set")

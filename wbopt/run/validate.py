@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import inspect
+import math
 
 from hydra.utils import get_object
 from omegaconf import DictConfig, OmegaConf
@@ -44,6 +45,8 @@ def _check_type(value, param: inspect.Parameter, key: str) -> None:
         if not (value is None and "None" in annotation):
             raise ConfigError(key, value if not OmegaConf.is_config(value) else OmegaConf.to_container(value),
                               "must be a number")
+    if numeric and isinstance(value, float) and not math.isfinite(value):
+        raise ConfigError(key, value, "must be a finite number")  # an inf gain, width or step makes every rollout diverge
     flag = annotation == "bool" or isinstance(default, bool)
     if flag and not isinstance(value, bool) and not (value is None and "None" in annotation):
         raise ConfigError(key, value if not OmegaConf.is_config(value) else OmegaConf.to_container(value),
@@ -51,6 +54,9 @@ def _check_type(value, param: inspect.Parameter, key: str) -> None:
     if annotation.startswith("list[float]") and value is not None and not is_number_list(value):
         raise ConfigError(key, value if not OmegaConf.is_config(value) else OmegaConf.to_container(value),
                           "expected a list of numbers")
+    if annotation.startswith("list[float]") and value is not None and not all(math.isfinite(v) for v in value):
+        raise ConfigError(key, OmegaConf.to_container(value) if OmegaConf.is_config(value) else value,
+                          "expected a list of finite numbers")
 
 
 def _check_target(node: DictConfig, path: str) -> None:
@@ -91,22 +97,22 @@ def _check_scalars(cfg: DictConfig) -> None:
                           f"gives {steps:.3g} control steps at sim.dt = {cfg.sim.dt} s (at most {MAX_STEPS:.0e})")
 
 
-def is_number_list(value) -> bool:
-    """A list (plain or OmegaConf) of numbers, booleans excluded."""
+def is_number_list(value, finite: bool = False) -> bool:
+    """A list (plain or OmegaConf) of numbers, booleans excluded; `finite`: no inf or NaN either."""
     return (OmegaConf.is_list(value) or isinstance(value, list)) and all(
-        isinstance(v, (int, float)) and not isinstance(v, bool) for v in value)
+        isinstance(v, (int, float)) and not isinstance(v, bool) and (not finite or math.isfinite(v)) for v in value)
 
 
 def _check_vectors(cfg: DictConfig) -> None:
     """Lists of numbers where the runner reads them, so that a typo names its key."""
     q0 = cfg.sim.get("q0_deg")
-    if q0 is not None and not OmegaConf.is_missing(cfg.sim, "q0_deg") and not is_number_list(q0):
-        raise ConfigError("sim.q0_deg", q0, "expected a list of numbers (degrees)")
-    if cfg.get("baseline") is not None and not is_number_list(cfg.baseline):
-        raise ConfigError("baseline", cfg.baseline, "expected a list of numbers (one per parameter) or null")
+    if q0 is not None and not OmegaConf.is_missing(cfg.sim, "q0_deg") and not is_number_list(q0, finite=True):
+        raise ConfigError("sim.q0_deg", q0, "expected a list of finite numbers (degrees)")
+    if cfg.get("baseline") is not None and not is_number_list(cfg.baseline, finite=True):
+        raise ConfigError("baseline", cfg.baseline, "expected a list of finite numbers (one per parameter) or null")
     x0 = cfg.optimizer.get("x0")
-    if not (x0 in X0_KEYWORDS or is_number_list(x0)):
-        raise ConfigError("optimizer.x0", x0, f"expected {'|'.join(sorted(X0_KEYWORDS))} or a list of numbers")
+    if not (x0 in X0_KEYWORDS or is_number_list(x0, finite=True)):
+        raise ConfigError("optimizer.x0", x0, f"expected {'|'.join(sorted(X0_KEYWORDS))} or a list of finite numbers")
 
 
 def validate_config(cfg: DictConfig) -> None:
