@@ -13,6 +13,7 @@ import os
 import shutil
 import sys
 import tempfile
+from contextlib import contextmanager
 from pathlib import Path
 
 import hydra
@@ -113,6 +114,31 @@ def _stop_joblib_workers() -> None:
         executor.shutdown(wait=True)
 
 
+@contextmanager
+def _write_errors_reported():
+    """Hydra's own writes (a job's .hydra files, multirun.yaml) on a disk that fills up or turns
+    read-only during a sweep: collected for one line instead of Hydra's traceback. Hydra reports
+    through `run_and_report`, looked up in its module when called, so it is wrapped there."""
+    from hydra._internal import utils as hydra_utils
+
+    original, errors = hydra_utils.run_and_report, []
+
+    def run_and_report(func):
+        def call():
+            try:
+                return func()
+            except OSError as exc:  # the runner catches its own; this one is Hydra's
+                errors.append(exc)
+                return None
+        return original(call)
+
+    hydra_utils.run_and_report = run_and_report
+    try:
+        yield errors
+    finally:
+        hydra_utils.run_and_report = original
+
+
 def main() -> None:
     argv = sys.argv[1:]
     parser, args = parse_args(argv)
@@ -128,8 +154,14 @@ def main() -> None:
 
     reaper = start_reaper(cleanup=log)  # kills what this process started if it dies (kill -9 included)
     try:
-        _hydra_main()
+        with _write_errors_reported() as write_errors:
+            _hydra_main()
         code = _report_failed_jobs(log)
+        if write_errors:
+            exc, ended = write_errors[0], len(list(log.glob("*.json")))
+            print(f"wbopt: error: cannot write {exc.filename or 'the run folder'}: {exc.strerror or exc}"
+                  + (f" ({ended} jobs had ended before)" if ended else ""), file=sys.stderr)
+            code = 1
     finally:
         _stop_joblib_workers()
         shutil.rmtree(log, ignore_errors=True)

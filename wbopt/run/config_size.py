@@ -25,13 +25,16 @@ import yaml
 
 from wbopt.errors import ConfigFileError
 
-MAX_FILE_BYTES = 1_000_000
+MAX_FILE_BYTES = 262_144  # the largest shipped config is a few kB
 MAX_FILES = 2_000
 MAX_NODES = 100_000
 MAX_SEQUENCE = 10_000
 MAX_OVERRIDE_CHARS = 100_000
 MAX_JOBS = 10_000
 YAML_SUFFIXES = (".yaml", ".yml")
+# libyaml's composer is about ten times faster than PyYAML's: with it a file at the size bound
+# composes in well under a second
+_LOADER = getattr(yaml, "CSafeLoader", yaml.SafeLoader)
 
 
 def _expanded_size(root: yaml.Node, where: str) -> int:
@@ -77,7 +80,7 @@ def check_yaml_text(text: str, where: str) -> None:
     if len(text.encode(errors="replace")) > MAX_FILE_BYTES:
         raise ConfigFileError(where, f"larger than {MAX_FILE_BYTES} bytes")
     try:
-        documents = list(yaml.compose_all(io.StringIO(text), Loader=yaml.SafeLoader))
+        documents = list(yaml.compose_all(io.StringIO(text), Loader=_LOADER))
     except yaml.YAMLError as exc:
         raise ConfigFileError(where, "not valid YAML (" + " ".join(str(exc).split())[:200] + ")") from None
     total = 0

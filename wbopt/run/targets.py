@@ -218,7 +218,8 @@ def check_hydra_node(hydra: DictConfig) -> None:
 _INT, _NUM, _BOOL, _ANY = "int", "number", "bool", "any"
 _SBATCH = re.compile(r"[A-Za-z0-9_.,:|&!=+@%*-]{0,200}")  # one sbatch option's value: no space, quote or newline
 _SUBMITIT = {"submitit_folder": "sweep_path", "timeout_min": _INT, "cpus_per_task": _INT, "gpus_per_node": _INT,
-             "tasks_per_node": _INT, "mem_gb": _INT, "nodes": _INT, "name": "name", "stderr_to_stdout": _BOOL}
+             "tasks_per_node": _INT, "mem_gb": _INT, "nodes": _INT, "name": "name", "stderr_to_stdout": _BOOL,
+             "setup": "setup"}  # submitit runs setup lines before the job, on any executor
 PLUGIN_KEYS = {
     "hydra._internal.core_plugins.basic_launcher.BasicLauncher": {},
     "hydra_plugins.hydra_joblib_launcher.joblib_launcher.JoblibLauncher": {
@@ -279,7 +280,7 @@ def _check_plugin_value(key: str, value, kind) -> None:
         return  # a hydra key's value: itself checked where it is set
     if isinstance(kind, tuple):
         if value not in kind:
-            fail(f"must be one of {', '.join(map(str, kind))}")
+            fail(f"must be one of {', '.join('null' if k is None else str(k) for k in kind)}")
     elif kind == _INT and value is not None and (isinstance(value, bool) or not isinstance(value, int)):
         fail("must be an integer")
     elif kind == _NUM and value is not None and (isinstance(value, bool) or not isinstance(value, (int, float))):
