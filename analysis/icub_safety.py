@@ -34,7 +34,7 @@ def load(root: Path) -> tuple[pd.DataFrame, dict]:
         v = pd.read_csv(root / "verify.csv")
         verified = {Path(f).name: int(n) for f, n in zip(v["folder"], v["violated"])}
     rows, curves = [], {}
-    for folder, cfg, best, ev in finished_runs(root):
+    for folder, cfg, best, ev in finished_runs(root, "icub_safety"):
         exp = cfg.get("experiment_name")
         if exp not in EXPERIMENTS:
             continue

@@ -28,7 +28,7 @@ THESIS = {"uf": "−0.0373 ± 0.0320, 90 %, 3.7e3 ± 2.4e2 s", "ghc": "−0.0735
 
 def load(root: Path) -> tuple[pd.DataFrame, dict]:
     rows, curves = [], {}
-    for folder, cfg, best, ev in finished_runs(root):
+    for folder, cfg, best, ev in finished_runs(root, "lwr_table"):
         if cfg.get("experiment_name") != "lwr_table":
             continue
         controller = run_controller(cfg, ev)

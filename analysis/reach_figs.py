@@ -24,11 +24,13 @@ from pathlib import Path
 
 import numpy as np
 import pandas as pd
-import yaml
+from omegaconf import OmegaConf
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))  # run as a script
 from common import dir_and_out, save_figure  # noqa: E402
 from reach_table import fitness_goals, load  # noqa: E402
+
+from wbopt.report import read_evaluations, read_run_file  # noqa: E402
 
 ELLIPSES = 12  # ±sd ellipses drawn along a mean path
 
@@ -66,8 +68,7 @@ def fig_4_2(exp: str, runs: pd.DataFrame, path: Path) -> None:
     floor = float(runs["floor"].min())
     fig, ax = plt.subplots(figsize=(7, 4.5))
     for (_, _), g in runs.groupby(["controller", "method"], sort=True):
-        curves = [pd.read_parquet(Path(f) / "evaluations.parquet")["best_fitness"].fillna(floor).to_numpy()
-                  for f in g["folder"]]
+        curves = [read_evaluations(f)["best_fitness"].fillna(floor).to_numpy() for f in g["folder"]]
         if max(len(c) for c in curves) < 2:  # a single evaluation (handtuned) is no curve
             continue
         M = _pad(curves)
@@ -102,7 +103,7 @@ def fig_4_3(exp: str, runs: pd.DataFrame, path: Path) -> None:
     from matplotlib.patches import Ellipse, Rectangle
 
     first = Path(runs["folder"].iloc[0])
-    cfg = yaml.safe_load((first / "config.yaml").read_text())
+    cfg = OmegaConf.to_container(read_run_file(first, "config.yaml"), resolve=False)  # checked by load()
     limits = pd.read_csv(first / "limits.csv") if (first / "limits.csv").exists() else pd.DataFrame(
         columns=["joint", "effort_nm"])
     joints = list(limits["joint"])
@@ -176,7 +177,7 @@ def fig_4_3(exp: str, runs: pd.DataFrame, path: Path) -> None:
 
 def main(argv=None) -> int:
     root, out = dir_and_out(__doc__, argv)
-    runs = load(root)
+    runs = load(root, "reach_figs")
     if runs.empty:
         print(f"reach_figs: no finished robot runs below {root}", file=sys.stderr)
         return 1

@@ -118,11 +118,11 @@ def read_verify(root: Path):
     return lookup
 
 
-def load(root: Path) -> pd.DataFrame:
-    """One row per finished rollout run below root."""
+def load(root: Path, tool: str = "reach_table") -> pd.DataFrame:
+    """One row per finished rollout run below root; a broken folder is named with `tool`'s name."""
     verify = read_verify(root)
     rows = []
-    for folder, cfg, best, ev in finished_runs(root):
+    for folder, cfg, best, ev in finished_runs(root, tool):
         if cfg.get("problem") is not None:  # analytic benchmark: no robot, no hand
             continue
         opt = cfg.get("optimizer") or {}

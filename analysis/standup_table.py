@@ -35,7 +35,7 @@ THESIS = {"hand-tuned": (1.0, 1.0, 0.186292), "unconstrained": (0.806484, 0.9458
 def load(root: Path):
     """(hand-tuned run folder and best.json, learned runs table)."""
     hand, rows = None, []
-    for folder, cfg, best, ev in finished_runs(root):
+    for folder, cfg, best, ev in finished_runs(root, "standup_table"):
         name = cfg.get("experiment_name")
         if name == "icub_standup_handtuned":
             hand = (folder, best)

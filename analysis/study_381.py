@@ -37,7 +37,7 @@ def settling_time(best_f: np.ndarray, tol: float = 0.025) -> int:
 
 def load(root: Path) -> tuple[pd.DataFrame, dict]:
     rows, curves = [], {}
-    for _, _, best, ev in finished_runs(root):
+    for _, _, best, ev in finished_runs(root, "study_381"):
         exp, method = ev["experiment"].iloc[0], ev["method"].iloc[0]
         analytic = "f_star" in best
         if not analytic and exp not in ROBOT_BENCHMARKS:

@@ -33,7 +33,7 @@ def evaluations_to(gap: np.ndarray, f_star: float, rel: float) -> float:
 
 def load(root: Path) -> tuple[pd.DataFrame, dict]:
     rows, curves = [], {}
-    for _, _, best, ev in finished_runs(root):
+    for _, _, best, ev in finished_runs(root, "study_382"):
         if "f_star" not in best:
             continue
         exp, method = ev["experiment"].iloc[0], ev["method"].iloc[0]

@@ -51,7 +51,7 @@ PERFECT_SCREEN = ", perfect screen"
 
 def load(root: Path, at: int, reference: str) -> pd.DataFrame:
     rows = []
-    for _, cfg, best, ev in finished_runs(root):
+    for _, cfg, best, ev in finished_runs(root, "surrogate_table"):
         if "f_star" in best:
             continue
         curve, feasible = ev["best_fitness"].to_numpy(), ev["feasible"].to_numpy(bool)

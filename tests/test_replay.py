@@ -54,8 +54,8 @@ def test_replay_refuses_an_analytic_run_in_one_line(tmp_path):
     assert out.returncode == 0, out.stderr[-2000:]
     res = subprocess.run([sys.executable, "-m", "wbopt.run.replay", str(tmp_path)], capture_output=True,
                          text=True, timeout=300)
-    assert res.returncode == 2 and res.stderr.strip().splitlines() == [
-        f"replay: error: {folder}: config.yaml='g06': an analytic problem has no motion to replay"]
+    assert res.returncode == 2 and res.stderr.strip().splitlines() == [  # skipped, and nothing else to replay
+        f"replay: {folder}/config.yaml: experiment_name='g06': an analytic problem has no motion to replay"]
     assert main([str(tmp_path / "nothing")]) == 2
 
 

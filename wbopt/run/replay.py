@@ -16,12 +16,24 @@ imageio-ffmpeg) and RUN_DIR/best_filmstrip.png (`--frames` evenly spaced instant
 side, the time printed under none: the first is t = 0, the last t = T), both atomically.
 The floating-base stand-up is drawn the same way, with its seat, the floor at z = 0 and the
 CoM target as the green sphere.
+
+The options are checked before anything is simulated: --fps a finite number > 0, --width and
+--height whole pixels in [16, 4096], --frames >= 1, --azimuth finite; a bad one is one line
+`replay: error: --OPTION=VALUE: ...`, exit 2. Each run folder's config.yaml and best.json are
+read through wbopt.report.read_run_file, and the folder must take new files: a folder with a
+missing, unparsable or wrong-shaped file, a config that fails validation, parameters that do
+not fit the experiment, an analytic run (no motion) or a folder it cannot write in is named in
+one line `replay: FOLDER/FILE: what is wrong` on stderr and skipped; the others are replayed.
+Writes nothing but those two files in each run folder (folders are found without following
+links, so none outside DIR).
+
+Exit status: 0 when at least one run was replayed (the skipped ones named on stderr); 2 when
+none could be: a bad option, no run below DIR, every folder skipped, or a machine that cannot
+render offscreen or encode the video (one line, at the first folder).
 """
 
 from __future__ import annotations
 
-import argparse
-import json
 import os
 import sys
 from dataclasses import dataclass
@@ -225,29 +237,108 @@ def is_replayable(cfg) -> bool:
     return cfg.get("problem") is None
 
 
+MAX_PIXELS = 4096  # per side: larger frames exhaust the offscreen buffer and the encoder long before they help
+
+
+def check_render_options(fps: float, width: int, height: int, frames: int, azimuth: float) -> None:
+    """The drawing options, before anything is simulated: ConfigError naming the first bad one."""
+    if not (np.isfinite(fps) and fps > 0):
+        raise ConfigError("--fps", fps, "must be a finite number > 0 (frames per second)")
+    for name, value in (("--width", width), ("--height", height)):
+        if not 16 <= value <= MAX_PIXELS:
+            raise ConfigError(name, value, f"must be between 16 and {MAX_PIXELS} pixels")
+    if frames < 1:
+        raise ConfigError("--frames", frames, "must be >= 1")
+    if not np.isfinite(azimuth):
+        raise ConfigError("--azimuth", azimuth, "must be a finite angle (deg)")
+
+
+class RenderFailure(RuntimeError):
+    """This machine cannot draw or encode (no offscreen GL, no ffmpeg): the same for every folder."""
+
+
+def _skip(path, problem: str):
+    from wbopt.report import RunFileError
+
+    return RunFileError(path, problem)
+
+
+def _check_writable(folder: Path) -> None:
+    """The folder takes the two new files: checked before simulating, so no rollout is lost to it."""
+    import tempfile
+
+    for name in ("best.mp4", "best_filmstrip.png"):
+        target = folder / name
+        if target.is_dir() or (target.exists() and not target.is_file()):
+            raise _skip(target, "exists and is not a regular file; not replaced")
+    try:
+        fd, probe = tempfile.mkstemp(dir=folder, prefix=".best.mp4.", suffix=".probe")
+    except OSError as exc:
+        raise _skip(folder / "best.mp4", f"cannot be written ({exc.strerror})") from None
+    os.close(fd)
+    os.unlink(probe)
+
+
+def _parameters(folder: Path, best: dict) -> np.ndarray:
+    x = best.get("parameters")
+    if not (isinstance(x, list) and x and all(isinstance(v, (int, float)) and not isinstance(v, bool) for v in x)):
+        shown = x if not isinstance(x, list) or len(x) <= 4 else f"a list of {len(x)} items"
+        raise _skip(folder / "best.json", f"'parameters'={shown!r}: expected a list of numbers")
+    x = np.asarray(x, float)
+    if not np.isfinite(x).all():
+        raise _skip(folder / "best.json", "'parameters' holds a NaN or an infinity")
+    return x
+
+
 def replay_run(folder: Path, fps: float = 20.0, width: int = 320, height: int = 240, frames: int = 6,
                azimuth: float = 45.0) -> dict:
-    """Rebuild the run from its folder (validated first) and render its best."""
-    from omegaconf import OmegaConf
+    """Rebuild the run from its folder (validated first) and render its best. A broken folder raises
+    wbopt.report.RunFileError naming its file; a machine that cannot render raises RenderFailure."""
+    import mujoco
+    from hydra.errors import HydraException
+    from omegaconf.errors import OmegaConfBaseException
 
+    from wbopt.report import read_run_file
     from wbopt.run.build import build_experiment
     from wbopt.run.validate import validate_config
 
     folder = Path(folder)
-    cfg = OmegaConf.load(folder / "config.yaml")
-    validate_config(cfg)  # someone else's folder: allowed targets only, before building anything
+    check_render_options(fps, width, height, frames, azimuth)
+    cfg = read_run_file(folder, "config.yaml")
+    try:
+        validate_config(cfg)  # someone else's folder: allowed targets only, before building anything
+    except (ConfigError, OmegaConfBaseException) as exc:
+        raise _skip(folder / "config.yaml", (str(exc) or type(exc).__name__).splitlines()[0]) from None
+    except (AttributeError, TypeError, ValueError) as exc:  # a node of the wrong kind trips the validator itself
+        raise _skip(folder / "config.yaml", f"does not validate ({type(exc).__name__}: "
+                                            f"{(str(exc) or '-').splitlines()[0]})") from None
     if not is_replayable(cfg):
-        raise ConfigError("config.yaml", cfg.get("experiment_name"), "an analytic problem has no motion to replay")
-    best = json.loads((folder / "best.json").read_text())
-    exp = build_experiment(cfg)
-    x = np.asarray(best["parameters"], float)
+        raise _skip(folder / "config.yaml", f"experiment_name={cfg.get('experiment_name')!r}: "
+                                            "an analytic problem has no motion to replay")
+    best = read_run_file(folder, "best.json")
+    x = _parameters(folder, best)
+    _check_writable(folder)
+    try:
+        exp = build_experiment(cfg)
+    except (ConfigError, HydraException, OmegaConfBaseException) as exc:
+        raise _skip(folder / "config.yaml", (str(exc) or type(exc).__name__).splitlines()[0]) from None
     if x.shape != (exp.problem.dimension,):
-        raise ConfigError("best.json parameters", len(x), f"expected {exp.problem.dimension} values")
-    return render_best(exp, x, folder, fps, width, height, frames, azimuth) | {"feasible": bool(best.get("feasible"))}
+        raise _skip(folder / "best.json", f"'parameters' holds {len(x)} values; the experiment has "
+                                          f"{exp.problem.dimension}")
+    traj = exp.problem.simulate(x)
+    if getattr(traj, "q", None) is None or len(traj.q) == 0:
+        raise _skip(folder / "best.json", "the rollout of its parameters recorded no configurations to draw")
+    try:
+        info = render_best(exp, x, folder, fps, width, height, frames, azimuth, traj=traj)
+    except (mujoco.FatalError, ImportError, RuntimeError, OSError) as exc:  # no GL or ffmpeg on this machine
+        raise RenderFailure(" ".join(str(exc).split())[:300]) from exc
+    return info | {"feasible": bool(best["feasible"])}
 
 
 def main(argv=None) -> int:
-    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    from wbopt.report import OneLineParser, RunFileError
+
+    ap = OneLineParser("replay", description=__doc__.splitlines()[0], prog="python -m wbopt.run.replay")
     ap.add_argument("dir", type=Path, help="a run folder (with best.json), or a sweep folder: every finished run below")
     ap.add_argument("--fps", type=float, default=20.0)
     ap.add_argument("--width", type=int, default=320)
@@ -255,17 +346,45 @@ def main(argv=None) -> int:
     ap.add_argument("--frames", type=int, default=6, help="instants in the filmstrip")
     ap.add_argument("--azimuth", type=float, default=45.0, help="camera azimuth (deg; 0 looks along +x)")
     args = ap.parse_args(argv)
-    folders = [p.parent for p in sorted(args.dir.rglob("best.json"))]
+    try:
+        check_render_options(args.fps, args.width, args.height, args.frames, args.azimuth)
+    except ConfigError as exc:
+        print(f"replay: error: {exc}", file=sys.stderr)
+        return 2
+    folders = run_folders(args.dir)
     if not folders:
         print(f"replay: error: no best.json below {args.dir}", file=sys.stderr)
         return 2
+    done = 0
     for folder in folders:
         try:
             print(replay_run(folder, args.fps, args.width, args.height, args.frames, args.azimuth))
-        except ConfigError as exc:
-            print(f"replay: error: {folder}: {exc}", file=sys.stderr)
+            done += 1
+        except RunFileError as exc:
+            print(f"replay: {exc}", file=sys.stderr)
+        except RenderFailure as exc:
+            print(f"replay: error: {folder}: cannot render or encode here: {exc}", file=sys.stderr)
             return 2
-    return 0
+    return 0 if done else 2
+
+
+def run_folders(root: Path) -> list[Path]:
+    """Every run folder below root (wbopt.report.run_folders) with a best.json, or without one
+    where its status.json says done or cannot be read, so that replay_run names the missing file
+    instead of passing over the run; a run still going or failed has nothing to replay yet."""
+    from wbopt.report import RunFileError, read_run_file
+    from wbopt.report import run_folders as candidates
+
+    found = []
+    for folder in candidates(root):
+        if not (folder / "best.json").exists():
+            try:
+                if read_run_file(folder, "status.json")["status"] != "done":
+                    continue
+            except RunFileError:
+                pass
+        found.append(folder)
+    return found
 
 
 if __name__ == "__main__":
