@@ -203,9 +203,12 @@ def _run_locked(cfg: DictConfig, out_dir: Path, controller: str | None) -> str:
         problem = exp.problem
         ident = dict(run_id=run_id, experiment=cfg.experiment_name, controller=controller, method=method,
                      seed=int(cfg.seed))
-        replay = load_replay(out_dir, digest)
+        replay = load_replay(out_dir, digest, problem.dimension, len(problem.constraint_names), ident)
         if replay is not None:
             log.info(f"{out_dir}: resuming after {len(replay.costs)} logged evaluations")
+        elif (out_dir / CHECKPOINT_FILE).exists():  # damaged, crafted, or its table edited since
+            log.warning(f"{out_dir}: {CHECKPOINT_FILE} does not agree with this config and evaluations.parquet; "
+                        "starting afresh")
 
         def checkpoint(rows, told):
             write_table(_ordered(pd.DataFrame(rows)), out_dir / "evaluations")
@@ -272,7 +275,8 @@ def _optimize(opt, problem, rows: list, ident: dict, checkpoint=None, progress=N
         logged = replay.take(len(rows), X) if replay is not None else None
         if logged is not None:
             costs, G, terms, old_rows = logged
-            rows.extend(dict(r) for r in old_rows)
+            # restart and stage are the replaying optimizer's, as in the uninterrupted run
+            rows.extend({**r, "restart": restart, "stage": stage} for r in old_rows)
             best = max([best] + [r["fitness"] for r in old_rows if r["feasible"]])
             if progress is not None:
                 progress(len(X))
@@ -282,7 +286,7 @@ def _optimize(opt, problem, rows: list, ident: dict, checkpoint=None, progress=N
         started = time.perf_counter()
         opt.tell(X, np.asarray(costs), np.asarray(G), terms)
         method_s = (asked_s + time.perf_counter() - started) / max(len(X), 1)
-        told.add(X, costs, G, terms)
+        told.add(X, costs, G, terms, rows[len(rows) - len(X):])
         for row in rows[len(rows) - len(X):]:  # the method's own current solution after this batch
             row["incumbent_violation"] = opt.incumbent_violation
             if logged is None:
