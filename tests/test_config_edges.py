@@ -315,6 +315,14 @@ def test_non_finite_numbers_are_refused(override, line):
     assert check("experiment=jaco_wall", override) == line
 
 
+@pytest.mark.parametrize("group", ["sim", "robot", "scene", "tasks", "controller", "parametrization", "fitness",
+                                   "constraints", "optimizer", "problem", "standup"])
+def test_a_group_that_is_not_a_mapping_is_named(tmp_path, group):
+    user = user_experiment(tmp_path, f"  - _self_\n{group}: 3\n")
+    expected = "expected a mapping or null" if group in ("problem", "standup") else "expected a mapping"
+    assert check("-cd", str(user), "experiment=big") == f"{group}=3: {expected}"
+
+
 def test_a_joblib_sweep_with_rollout_workers_runs_and_ends_without_a_traceback(tmp_path):
     """Pool workers inside loky's workers (whose start method a spawned child cannot set), and a
     sweep that ends cleanly: no KeyError from loky's resource tracker, no leaked semaphores."""

@@ -16,6 +16,8 @@ TOP_LEVEL = {"experiment_name", "seed", "budget", "baseline", "problem", "standu
 SIM_KEYS = {"dt", "physics_dt", "duration", "integrator", "max_velocity", "q0_deg", "workers"}
 OPTIMIZER_KEYS = {"name", "x0", "make", "restarts", "restart_schedule", "restart_start"}
 SPECIAL = {"_target_", "_partial_", "_recursive_", "_convert_", "_args_"}
+MAPPINGS = ("sim", "robot", "scene", "tasks", "controller", "parametrization", "fitness", "constraints", "optimizer")
+OPTIONAL_MAPPINGS = ("problem", "standup")  # null unless the experiment is analytic / the stand-up
 COLLECTIONS = ("scene", "tasks", "constraints")  # groups that hold named objects
 BUILD_ORDER = ("robot", "scene", "tasks", "controller", "parametrization", "fitness", "constraints")
 MAX_SEED = 2**32 - 1
@@ -118,6 +120,10 @@ def _check_vectors(cfg: DictConfig) -> None:
 def validate_config(cfg: DictConfig) -> None:
     """Structural checks; value checks happen in the constructors (ConfigError)."""
     _check_keys(cfg, "", TOP_LEVEL)
+    for key in MAPPINGS + OPTIONAL_MAPPINGS:  # e.g. `constraints: 3` in a user's YAML
+        node = cfg.get(key)
+        if not isinstance(node, DictConfig) and not (node is None and key in OPTIONAL_MAPPINGS):
+            raise ConfigError(key, node, "expected a mapping" + (" or null" if key in OPTIONAL_MAPPINGS else ""))
     check_config_targets(cfg)  # every _target_, at any depth, before anything is imported
     for key in ("experiment_name", "sim", "seed", "budget"):
         if OmegaConf.is_missing(cfg, key):
