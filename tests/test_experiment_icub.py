@@ -24,7 +24,7 @@ def built(*overrides):
 
 
 @pytest.mark.parametrize("experiment, params, constraints, missed",
-                         [("icub_one_hand", 15, 76, ["r_hand_goal_missed"]),
+                         [("icub_one_hand", 15, 76 + 28, ["r_hand_goal_missed"]),  # + 28 links' clearance
                           ("icub_two_hands", 25, 98, ["r_hand_goal_missed", "l_hand_goal_missed"])])
 def test_sizes_and_the_posture_alone_holds_the_start(experiment, params, constraints, missed):
     """Holding the start violates nothing but, where the preset has it, the goal constraint."""

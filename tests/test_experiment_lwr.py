@@ -75,7 +75,7 @@ def test_reaching_straight_at_the_goal_hits_the_plate(controller):
 
 
 def test_rb_constraint_counts_and_feasible_start():
-    for name, count in (("rb1", 32), ("rb2", 50)):
+    for name, count in (("rb1", 32 + 4), ("rb2", 50 + 2 * 4)):  # + links 1, 3, 5, 7's clearance per wall
         p = problem_of(f"experiment={name}", "sim.duration=1.0")
         assert p.dimension == 15
         assert len(p.constraint_names) == count + 1  # + rollout_diverged
@@ -148,7 +148,7 @@ def test_rb_benchmarks_through_study_381(tmp_path):
     assert "### rb1 (robot benchmark" in res.stdout and "### rb1 (robot benchmark" in (tmp_path / "study_381.md").read_text()
     for best in out.rglob("best.json"):
         b = json.loads(best.read_text())
-        assert len(b["constraints"]) in (33, 51)
+        assert len(b["constraints"]) in (37, 59)  # with links 1, 3, 5, 7's clearance from each wall
     # the independent check re-simulates every best from config.yaml + best.json
     verify = [sys.executable, "-m", "wbopt.run.verify", str(out)]
     res = subprocess.run(verify, capture_output=True, text=True, timeout=300)
@@ -156,7 +156,7 @@ def test_rb_benchmarks_through_study_381(tmp_path):
     v = pd.read_csv(out / "verify.csv")
     assert len(v) == 4 and (v["fitness_diff"] == 0).all()
     assert (v.loc[v["method"] == "cca", "violated"] == 0).all()
-    assert "| rb2 | uf | cca | 1 | 51 | 0 |" in res.stdout
+    assert "| rb2 | uf | cca | 1 | 59 | 0 |" in res.stdout
     # a best.json that claims what the simulation does not give is caught
     best = next(p for p in out.rglob("best.json") if "cca" in str(p))
     b = json.loads(best.read_text())
@@ -198,7 +198,7 @@ def test_each_controller_gets_its_own_start_on_the_lwr_table():
 
 def test_the_ufs_start_pushes_the_flange_to_the_goal_and_clips_the_plates_edge():
     """The hand task on around t = 2.5 s only: the flange is at p* by 3.5 s and stays with no task
-    acting; only the wrist's capsule comes inside its 1 cm (it clips the plate's edge by 1.75 cm)."""
+    acting; only the wrist's capsule comes inside its 1 cm (it clips the plate's edge by 1.87 cm)."""
     p = problem_of("experiment=lwr_table", "controller=uf")
     traj = p.simulate(np.array(UF_START, float))
     ev = p.assess(traj)
@@ -207,7 +207,8 @@ def test_the_ufs_start_pushes_the_flange_to_the_goal_and_clips_the_plates_edge()
     assert np.all(traj.alpha[:, 1] < 1e-9)  # the posture never acts
     assert np.linalg.norm(traj.points[at[3.5], 0] - [0.6, 0.0, 0.15]) < 0.005 and ev.final_error < 0.01
     hit = {n: g for n, g in zip(p.constraint_names, ev.g) if g > 0}
-    assert list(hit) == ["table_lwr_link_7_link"] and hit["table_lwr_link_7_link"] == pytest.approx(0.0275, abs=5e-4)
+    # checked at every control step (verify's steps) the cut is 1.2 mm deeper than at every 10th (0.0275)
+    assert list(hit) == ["table_lwr_link_7_link"] and hit["table_lwr_link_7_link"] == pytest.approx(0.0287, abs=5e-4)
 
 
 def test_cca_from_the_ufs_start_reaches_the_goal_under_the_plate_safely(tmp_path):

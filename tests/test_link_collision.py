@@ -4,20 +4,20 @@ import json
 import subprocess
 import sys
 import time
+from pathlib import Path
 
 import coal
 import numpy as np
 import pandas as pd
 import pinocchio as pin
 import pytest
-from omegaconf import OmegaConf
 
 from tests.conftest import compose_config
 from wbopt.errors import ConfigError
 from wbopt.objectives import LinkCollisionCheck, ObstacleDistance
+from wbopt.objectives.link_collision import TOLERANCE
 from wbopt.robots import load_urdf_robot
 from wbopt.run.build import baseline_params, build_experiment
-from wbopt.run.runner import config_digest
 from wbopt.sim import Box
 from wbopt.sim.rollout import Trajectory
 
@@ -107,8 +107,24 @@ def test_mesh_distance_to_a_far_box_is_bounded_by_its_vertices(jaco, jaco_check_
         assert near - edge - 1e-9 <= d <= near + 1e-9
 
 
+def brute_minimum(check, q, box) -> np.ndarray:
+    """coal's distance of every geometry to `box` at every row of q, the minimum per link."""
+    brute = np.full(len(check.links), np.inf)
+    req, out = coal.DistanceRequest(), coal.DistanceResult()
+    M = coal.Transform3s(np.eye(3), box.center)
+    for row in q:
+        pin.forwardKinematics(check.model, check.data, row)
+        pin.updateGeometryPlacements(check.model, check.data, check.geom, check.gdata)
+        for g, obj in enumerate(check.geom.geometryObjects):
+            out.clear()
+            d = coal.distance(obj.geometry, check.gdata.oMg[g], coal.Box(*(2 * box.half)), M, req, out)
+            i = check.links.index(check.model.frames[obj.parentFrame].name)
+            brute[i] = min(brute[i], d)
+    return brute
+
+
 def test_pruned_minimum_equals_brute_force(jaco, jaco_check_factory, rng):
-    """The hull-pruned search returns coal's exact minimum over every (and every stride-th) step."""
+    """The pruned search returns coal's minimum over every (and every stride-th) step, to its tolerance."""
     q0, q1 = Q_START, Q_START + rng.uniform(-1.0, 1.0, 6)
     q = q0 + np.linspace(0.0, 1.0, 60)[:, None] * (q1 - q0)
     box = Box("slab", frame_positions(jaco, Q_START, ["j2s6s200_link_4"])[0] + [0.1, 0.0, 0.0], [0.02, 0.5, 0.5])
@@ -117,18 +133,54 @@ def test_pruned_minimum_equals_brute_force(jaco, jaco_check_factory, rng):
         res = check.check(held(q))
         steps = sorted(set(range(0, 60, stride)) | {59})
         assert res.steps_checked == len(steps)
-        brute = np.full(len(res.links), np.inf)
-        req, out = coal.DistanceRequest(), coal.DistanceResult()
-        M = coal.Transform3s(np.eye(3), box.center)
-        for s in steps:
-            pin.forwardKinematics(check.model, check.data, q[s])
+        brute = brute_minimum(check, q[steps], box)
+        # never above the exact minimum, and at most TOLERANCE below it
+        assert np.all(res.distance[:, 0] <= brute + 1e-12) and np.all(res.distance[:, 0] >= brute - TOLERANCE)
+
+
+def test_the_search_bounds_hold_every_vertex_and_every_motion(jaco, jaco_check_factory, rng):
+    """What the search prunes with: each geometry's covering capsule holds all its mesh's vertices, and
+    between two configurations no vertex moves farther than the capsule's motion bound m."""
+    from wbopt.objectives.link_collision import _raise_bounds
+
+    check = jaco_check_factory([Box("b", [0.0, 0.0, 2.0], [0.1, 0.1, 0.1])])
+    for _ in range(5):
+        qa, qb = Q_START + rng.uniform(-0.3, 0.3, 6), Q_START + rng.uniform(-1.5, 1.5, 6)
+        worlds = []
+        for q in (qa, qb):
+            pin.forwardKinematics(check.model, check.data, q)
             pin.updateGeometryPlacements(check.model, check.data, check.geom, check.gdata)
-            for g, obj in enumerate(check.geom.geometryObjects):
-                out.clear()
-                d = coal.distance(obj.geometry, check.gdata.oMg[g], coal.Box(*(2 * box.half)), M, req, out)
-                i = res.links.index(check.model.frames[obj.parentFrame].name)
-                brute[i] = min(brute[i], d)
-        np.testing.assert_allclose(res.distance[:, 0], brute, rtol=0, atol=1e-12)
+            worlds.append([world_vertices(check, g) for g in range(check.geom.ngeoms)])
+        frames = check._frames(np.array([qa, qb]))
+        for g in range(check.geom.ngeoms):
+            a, x1, x2 = frames[g]
+            axis = check._length[g] * x1[0]
+            V = worlds[0][g] - a[0]
+            t = np.clip(V @ axis / max(axis @ axis, 1e-300), 0.0, 1.0)
+            gap = np.linalg.norm(V - t[:, None] * axis, axis=1)  # each vertex's distance to the capsule's segment
+            assert np.all(gap <= check._radius[g] + 1e-9), check.geom.geometryObjects[g].name
+            low, low_hull = np.array([np.inf, -1.0]), np.array([np.inf, -1.0])
+            _raise_bounds(low, low_hull, 0.0, -np.inf, 0.0, 0.0, 0, a, x1, x2, check._length[g], check._radius[g], 0.0)
+            moved = np.linalg.norm(worlds[1][g] - worlds[0][g], axis=1).max()
+            assert moved <= -low[1] + 1e-12, check.geom.geometryObjects[g].name  # low_1 = 0 − m
+
+
+def test_a_link_at_rest_near_its_closest_pose_is_not_checked_step_by_step(jaco, jaco_check_factory):
+    """2000 steps creeping 1e-7 rad a step past a box: the minimum agrees with the brute force (to the
+    tolerance, never above it) after computing the distance at a handful of steps."""
+    q = Q_START + np.linspace(0.0, 2e-4, 2000)[:, None] * np.array([1.0, 0, 0, 0, 0, 0])
+    box = Box("slab", frame_positions(jaco, Q_START, ["j2s6s200_link_4"])[0] + [0.1, 0.0, 0.0], [0.02, 0.5, 0.5])
+    check = jaco_check_factory([box])
+    calls = []
+    real = coal.distance
+    try:
+        coal.distance = lambda *a: calls.append(1) or real(*a)
+        res = check.check(held(q))
+    finally:
+        coal.distance = real
+    assert len(calls) < 200  # of 2000 steps × 11 geometries
+    brute = brute_minimum(check, q, box)
+    assert np.all(res.distance[:, 0] <= brute + 1e-12) and np.all(res.distance[:, 0] >= brute - TOLERANCE)
 
 
 def test_icub_meshes_lie_on_their_links():
@@ -196,40 +248,38 @@ def test_hand_tuned_jaco_profile_clears_the_wall_with_every_link(capsys):
                           for n, v in zip(res.links, res.distance[:, 0])))
 
 
-def test_verify_reports_a_feasible_best_whose_link_crosses_an_obstacle(tmp_path):
-    """A hand-tuned run, then a probe box added to its scene across the forearm at the start: the
-    check points (which watch the wall only) and the fitness are unchanged, the link check is not."""
-    run = tmp_path / "run"
+def test_verify_reports_a_feasible_best_whose_link_crosses_an_obstacle_left_to_check_points(tmp_path, jaco):
+    """A hand-tuned run with a probe box whose edge cuts the forearm at the start, half-way between two
+    check points. Left to the check points (`links: []`; the check points watch the wall only), the
+    best is called feasible and verify reports the link in the probe: the gap of that cheaper choice.
+    By default the probe gets link constraints too: the best is infeasible, which verify confirms."""
+    elbow, wrist = frame_positions(jaco, Q_START, JACO_POINTS[:2])
+    center = ",".join(f"{c:.6f}" for c in (elbow + wrist) / 2 - [0.15, 0.0, 0.0])
+    probe = f"+scene.probe={{_target_:wbopt.sim.Box,center:[{center}],size:[0.3,0.3,0.01]}}"
+    alone = "+constraints.probe_links={_target_:wbopt.objectives.LinkClearance,obstacle:probe,links:[]}"
     app = [sys.executable, "-m", "wbopt.run.app", "experiment=jaco_wall", "optimizer=handtuned", "sim.duration=0.3",
-           f"hydra.run.dir={run}"]
-    res = subprocess.run(app, capture_output=True, text=True, timeout=300, cwd=tmp_path)
-    assert res.returncode == 0, res.stderr[-3000:]
-    assert json.loads((run / "best.json").read_text())["feasible"]
+           "video=false", probe]
+    for name, extra in (("points", [alone]), ("links", [])):
+        res = subprocess.run([*app, *extra, f"hydra.run.dir={tmp_path / name / 'run'}"], capture_output=True,
+                             text=True, timeout=300, cwd=tmp_path)
+        assert res.returncode == 0, res.stderr[-3000:]
+    assert json.loads((tmp_path / "points" / "run" / "best.json").read_text())["feasible"]
+    best = json.loads((tmp_path / "links" / "run" / "best.json").read_text())
+    assert not best["feasible"] and best["constraints"]["probe_j2s6s200_link_3_link"] > 0.002
     verify = [sys.executable, "-m", "wbopt.run.verify", str(tmp_path)]
-    res = subprocess.run(verify, capture_output=True, text=True, timeout=300)
-    assert res.returncode == 0, res.stderr
-    v = pd.read_csv(tmp_path / "verify.csv")
-    assert len(v) == 1 and v["link_distance"].iloc[0] > 0 and not v["link_collision"].iloc[0]
-    # doctor the scene: a thin box whose edge cuts the forearm half-way between two check points
-    cfg = OmegaConf.load(run / "config.yaml")
-    robot = build_experiment(cfg).robot
-    elbow, wrist = frame_positions(robot, np.radians(list(cfg.sim.q0_deg)), JACO_POINTS[:2])
-    mid = (elbow + wrist) / 2
-    cfg.scene.probe = {"_target_": "wbopt.sim.Box", "center": (mid - [0.15, 0.0, 0.0]).tolist(),
-                       "size": [0.3, 0.3, 0.01]}
-    (run / "config.yaml").write_text(OmegaConf.to_yaml(cfg))
-    res = subprocess.run(verify, capture_output=True, text=True, timeout=300)
-    assert res.returncode == 1 and "config.yaml is not the config the run recorded" in res.stderr  # a tamper
-    status = json.loads((run / "status.json").read_text())
-    (run / "status.json").write_text(json.dumps({**status, "config_digest": config_digest(cfg)}))  # as if run so
     res = subprocess.run(verify, capture_output=True, text=True, timeout=300)
     assert res.returncode == 1
     line = [ln for ln in res.stderr.splitlines() if "meets obstacle" in ln]
-    assert len(line) == 1 and str(run) in line[0] and "link j2s6s200_link_3 meets obstacle probe" in line[0]
-    assert "at t = 0 s" in line[0]
+    assert len(line) == 1 and str(tmp_path / "points") in line[0] and "at t = 0 s" in line[0]
+    assert "link j2s6s200_link_3 meets obstacle probe" in line[0]
     v = pd.read_csv(tmp_path / "verify.csv")
-    assert v["link_collision"].iloc[0] and v["link_distance"].iloc[0] <= 0 and v["violated"].iloc[0] == 0
-    assert v["link_distance_link"].iloc[0] == "j2s6s200_link_3" and v["link_distance_obstacle"].iloc[0] == "probe"
+    v.index = [Path(f).parent.name for f in v["folder"]]
+    points, links = v.loc["points"], v.loc["links"]
+    assert points["link_collision"] and points["link_distance"] <= 0 and points["violated"] == 0
+    assert points["link_distance_link"] == "j2s6s200_link_3" and points["link_distance_obstacle"] == "probe"
+    # by default the best is infeasible, as its re-simulation confirms: nothing to report
+    assert links["link_collision"] and "probe_j2s6s200_link_3_link" in links["violated_names"]
+    assert str(tmp_path / "links") not in res.stderr
     # a clearance that is not a distance is refused before any simulation
     for flag, value in (("--clearance", "nan"), ("--capsule-radius", "0"), ("--stride", "0")):
         res = subprocess.run([*verify, flag, value], capture_output=True, text=True, timeout=300)

@@ -1,3 +1,5 @@
+# 6 × 2 joint + 6 × 2 torque limits + 7 check points + 11 links' clearance from the wall
+# + rollout_diverged = 43.
 joint_limits:
   _target_: wbopt.objectives.JointPositionLimits
   margin_deg: 0.0
@@ -28,3 +30,10 @@ wall_fingers:
     - {frame: j2s6s200_end_effector}
     - {frame: j2s6s200_link_finger_tip_1, offset: [0.044, -0.003, 0.0]}
     - {frame: j2s6s200_link_finger_tip_2, offset: [0.044, -0.003, 0.0]}
+# The check points see the links only where they are: every link's mesh (its convex hull) keeps
+# 2 mm from the wall at every step, so that a feasible motion is collision-free by verify's check.
+# `links: []` leaves the wall to the check points alone (cheaper; verify reports what they miss).
+wall_links:
+  _target_: wbopt.objectives.LinkClearance
+  obstacle: wall
+  clearance: 0.002   # m (every link's collision geometry, at every control step, as verify checks it)

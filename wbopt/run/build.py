@@ -9,8 +9,12 @@ from hydra.utils import instantiate
 from omegaconf import DictConfig, OmegaConf
 
 from wbopt.errors import ConfigError
-from wbopt.objectives import ConstraintSet, RolloutProblem
+from wbopt.objectives import ConstraintSet, LinkClearance, RolloutProblem
+from wbopt.objectives.link_collision import DEFAULT_CAPSULE_RADIUS
 from wbopt.sim import Rollout
+
+# What a constraint YAML says to leave an obstacle to its check points (and verify to report)
+CHECK_POINTS_ONLY = "links: [] for the check points alone"
 
 
 @dataclass
@@ -92,8 +96,50 @@ def build_experiment(cfg: DictConfig) -> Experiment:
                                   f"no such object in scene (have {sorted(scene)})")
             extra["obstacle"] = scene[node.obstacle]
         groups.append(_make(node, f"constraints.{name}", **extra))
+    groups += link_geometry_constraints(robot, scene, dict(zip(cfg.constraints, groups)))
     problem = RolloutProblem(controller, parametrization, rollout, fitness, ConstraintSet(groups))
     return Experiment(robot, scene, problem)
+
+
+def link_geometry_constraints(robot, scene: dict, groups: dict) -> list:
+    """Every link's geometry off every obstacle, so that feasible means collision-free by verify's
+    full-geometry check, whatever the robot and scene: a LinkClearance (its default clearance, every step)
+    per obstacle over the links that no LinkClearance of the constraints (`groups`, by name) checks.
+    Those of the constraints must be as strict (every step, a clearance > 0, verify's capsules),
+    unless they check no link (`links: []`): the explicit choice of the check points alone."""
+    covered = {name: set() for name in scene}
+    left = set()  # obstacles a LinkClearance leaves to the check points
+    for name, group in groups.items():
+        if not isinstance(group, LinkClearance):
+            continue
+        if not group.links:
+            left.add(group.obstacle.name)
+            continue
+        why = f"for feasible to mean collision-free (or {CHECK_POINTS_ONLY})"
+        if group.stride != 1:
+            raise ConfigError(f"constraints.{name}.stride", group.stride, f"must be 1 (every control step) {why}")
+        if group.clearance <= 0:
+            raise ConfigError(f"constraints.{name}.clearance", group.clearance,
+                              f"must be > 0 m: touching is a collision {why}")
+        if group.capsule_radius < DEFAULT_CAPSULE_RADIUS and group.capsule_links():
+            raise ConfigError(f"constraints.{name}.capsule_radius", group.capsule_radius,
+                              f"must be >= {DEFAULT_CAPSULE_RADIUS} m, verify's capsules, {why}")
+        covered[group.obstacle.name] |= set(group.links)
+    out = []
+    for name, obstacle in scene.items():
+        if name in left:
+            continue
+        try:
+            every = LinkClearance(robot, obstacle)  # the geometry is cached: a second one costs little
+            rest = [n for n in every.links if n not in covered[name]]
+            if len(rest) == len(every.links):
+                out.append(every)
+            elif rest:
+                out.append(LinkClearance(robot, obstacle, links=rest))
+        except ConfigError as exc:  # e.g. a robot built in code, without a URDF
+            raise ConfigError(f"scene.{name}", type(obstacle).__name__, f"keeping every link off it: {exc.problem} "
+                              f"(give it a LinkClearance with {CHECK_POINTS_ONLY})") from None
+    return out
 
 
 def start_point(cfg: DictConfig, problem: RolloutProblem, seed_rng: np.random.Generator) -> np.ndarray:

@@ -1,5 +1,6 @@
-# Joint and torque limits, and 5 cm between the wall and the forearm, wrist and hand
-# (7 × 2 joint + 7 × 2 torque limits + 6 check points + rollout_diverged = 35; g <= 0 is feasible).
+# Joint and torque limits, 5 cm between the wall and the forearm, wrist and hand, and 2 mm between the
+# wall and every link's collision geometry (7 × 2 joint + 7 × 2 torque limits + 6 check points
+# + 11 links, added by wbopt (below) + rollout_diverged = 46; g <= 0 is feasible).
 joint_limits:
   _target_: wbopt.objectives.JointPositionLimits
   margin_deg: 0.0
@@ -17,3 +18,8 @@ wall:
     - {frame: panda_link7}
     - {frame: panda_hand}
     - {frame: panda_hand_tcp}
+# No LinkClearance here, as a user might write it: wbopt adds one for every obstacle that has none
+# (every link's collision geometry, its convex hull for a mesh, 2 mm from the wall at every step, as
+# verify checks), since the check points alone let the hand cut into the wall between them. A
+# LinkClearance of the wall with `links: []` would leave it to the check points (cheaper; verify
+# reports what they miss).
