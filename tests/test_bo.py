@@ -384,8 +384,11 @@ def test_cca_gp_spends_fewer_infeasible_rollouts_than_cca_and_its_incumbent_stay
         out[cls.__name__] = (infeasible, (opt.result.cost - p.f_star) / abs(p.f_star), opt)
     screened = out["SurrogateScreenedCCA"][2]
     assert screened.screened > 0 and screened.eci_steps > 0
-    assert out["SurrogateScreenedCCA"][0] < out["OnePlusOneCCA"][0] / 2  # measured: 12 against 47
-    assert out["SurrogateScreenedCCA"][1] < 1e-5 < out["OnePlusOneCCA"][1]  # measured: 2.0e-7 against 2.7e-2
+    # seeds 1-10, the same seed for both: 7-13 infeasible against 41-69, never more than 0.26 of cca's
+    assert out["SurrogateScreenedCCA"][0] < out["OnePlusOneCCA"][0] / 2
+    # seeds 1-10: cca_gp ends 9e-8 to 1.7e-4 above f* (relative), cca 2.0e-2 to 4.1e-2 (the best of 100 uniform
+    # draws: 5e-2 to 7e-2)
+    assert out["SurrogateScreenedCCA"][1] < 1e-3 < out["OnePlusOneCCA"][1]
 
 
 class _OneConstraintModel:
@@ -508,14 +511,19 @@ def test_cca_gp_with_a_held_eci_step_rolls_out_nothing_the_models_call_unlikely_
         opt.tell(X, [f], [g])
         assert opt.incumbent[2]
     assert below == capped  # a rollout below the screen only where every draw was screened out
-    assert opt.eci_steps > 0 and infeasible <= 8  # measured: 6 (the default settings: 12)
-    # from 9.4e-2 at x0; measured 1.1e-4 (6.6e-5 before the GP's round-off changed; seeds 2-5: 1.5e-6 to 3.9e-5)
-    assert (opt.result.cost - p.f_star) / abs(p.f_star) < 3e-4
+    assert opt.eci_steps > 0 and infeasible <= 10  # seeds 1-10: 2-6 (the default settings: 7-13)
+    # from 9.4e-2 at x0; seeds 1-10 end 1.8e-7 to 9.0e-5 above f* (the seed's path, and so where in that range it
+    # ends, changes with the CPU's rounding)
+    assert (opt.result.cost - p.f_star) / abs(p.f_star) < 1e-3
 
 
 def test_bocma_held_to_the_screen_spends_few_infeasible_evaluations_and_still_reaches_hb():
     """The two presets as Hydra composes them (bocma_safe: bocma's YAML and its own) on hb from its
-    feasible start, 100 evaluations: 3 infeasible against 58."""
+    feasible start, 100 evaluations. The bounds hold for any seed, not one seed's path (which changes with the
+    CPU's rounding): over seeds 1-20 bocma_safe had 3-7 infeasible evaluations, screened 51-166 candidates
+    and ended 3.5e-6 to 4.0e-4 above f* (relative); bocma, seeds 1-10: 44-58 infeasible, 1.4e-5 to 2.8e-4.
+    From the start (9.4e-2 above) a screen that stalled the search, or the best of 100 uniform draws (5e-2
+    to 7e-2), stay far above 2e-3."""
     from tests.conftest import compose_config
 
     p = PROBLEMS["hb"]
@@ -526,6 +534,6 @@ def test_bocma_held_to_the_screen_spends_few_infeasible_evaluations_and_still_re
         opt = BOCMA(p.dimension, p.x0, make.sigma0, (p.lower, p.upper), 1, 100, **kw)
         infeasible = infeasible_evaluations(opt, p)
         counts[name] = (infeasible, (opt.result.cost - p.f_star) / abs(p.f_star), opt.screen.screened)
-    assert counts["bocma"][2] == 0 and counts["bocma_safe"][2] > 0  # measured: 91 candidates screened out
-    assert counts["bocma_safe"][0] <= 6 and counts["bocma"][0] >= 40  # measured: 3 and 58
-    assert counts["bocma_safe"][1] < 1e-4  # measured: 1.7e-5 (bocma: 2.1e-6)
+    assert counts["bocma"][2] == 0 and counts["bocma_safe"][2] > 0
+    assert counts["bocma_safe"][0] <= 12 < 30 <= counts["bocma"][0]
+    assert counts["bocma_safe"][1] < 2e-3 and counts["bocma"][1] < 2e-3

@@ -38,9 +38,11 @@ def test_the_polish_starts_from_the_best_feasible_point_once_cca_is_narrow_and_c
     stages = run(opt)
     blocks = [s for i, s in enumerate(stages) if i == 0 or s != stages[i - 1]]
     assert blocks == [0, 1, 0] and opt.polishes == 1 and opt.polisher is None
-    # measured: the polish starts after 571 evaluations and takes 34
-    assert 400 < stages.index(1) < 800 and 10 < stages.count(1) < 100
-    # the polish ends 2·margin (1e-9) inside the constraint; plain cca, the same seed, stays 1.3e-5 above f*
+    # when cca gets narrow depends on the seed's path, which changes with the CPU's rounding: seeds 1-20 start the
+    # polish after 391 to 782 evaluations (it takes 34 in each), so the bounds leave that range wide room
+    assert 200 < stages.index(1) < 1200 and 10 < stages.count(1) < 100
+    # the polish ends 2·margin (1e-9) inside the constraint; plain cca, the same seed, stays above f* by 6.5e-6 to
+    # 1.4e-4 (seeds 1-20)
     assert 0 < opt.result.cost - 1.0 <= 3e-9
     plain = OnePlusOneCCA(N, np.full(N, 2.0), 0.1, BOX, seed=4, budget=1500, polish_below=None)
     run(plain)

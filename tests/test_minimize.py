@@ -10,8 +10,8 @@ from wbopt.optim.problems import PROBLEMS
 @pytest.mark.parametrize("name,method,budget,rtol", [
     ("g06", "cca", 3000, 1e-4), ("g07", "cca", 5000, 2e-2), ("g09", "cca", 5000, 1e-3),
     ("tr2", "cca", 1000, 1e-6), ("schwefel240", "cca", 3000, 1e-6), ("hb", "cca", 3000, 1e-4),
-    ("tr2", "cmaes", 1000, 1e-6), ("g06", "oneplusone", 3000, 1e-6),
-])
+    ("tr2", "cmaes", 1000, 1e-6),
+])  # (1+1)-CMA-ES reaches g06's f* from most seeds, not all: a rate over seeds, in test_problem_matrix
 def test_reaches_f_star_from_the_thesis_start(name, method, budget, rtol):
     p = PROBLEMS[name]
     kw = {"death_cost": 1e9} if method == "cmaes" else {}

@@ -58,7 +58,11 @@ def test_no_restart_while_the_al_still_improves(problem):
 
 
 def test_restarts_escape_rastrigins_local_optima_where_the_al_alone_stays():
-    """Seeds 1-3, 10⁴ evaluations (measured: IPOP 2.0, 4.0, 5.4; the AL alone 10.9, 15.9, 7.0)."""
+    """Seeds 1-3, 10⁴ evaluations. Which local optimum a seed ends in is its path's luck, and the path changes
+    with the CPU's rounding, so the methods are compared seed by seed, not held to values: over seeds 1-12 IPOP
+    ended below the AL alone in every seed (IPOP 1.0 to 7.0, median 3.0; the AL alone 4.0 to 39.8, median 12.9),
+    whereas bounds on the values (every IPOP seed below every AL seed, the AL alone never below 6.5) fail for
+    half the triples of those seeds."""
     ipop, plain = [], []
     for seed in (1, 2, 3):
         for method, out in (("pycma_al_ipop", ipop), ("pycma_al", plain)):
@@ -66,8 +70,9 @@ def test_restarts_escape_rastrigins_local_optima_where_the_al_alone_stays():
                            bounds=BOX)
             assert res.feasible and res.x[0] >= 1.0
             out.append(res.f)
-    assert max(ipop) < min(plain), (ipop, plain)
-    assert np.median(ipop) <= 4.5 and min(plain) >= 6.5
+    # a restart that finds nothing better leaves IPOP at the AL's value where it stalled, which the AL alone may
+    # still improve on: so 2 of 3, not all
+    assert sum(i < a for i, a in zip(ipop, plain)) >= 2 and np.median(ipop) < np.median(plain), (ipop, plain)
 
 
 @pytest.mark.parametrize("key,value,text", [
