@@ -1,4 +1,5 @@
 import os
+import sys
 
 # One BLAS thread per test process: the suite runs as two xdist workers on two cores (README),
 # and the GP methods' small matrices only lose from threads fighting over them. Set before
@@ -17,6 +18,18 @@ from wbopt.robots import load_urdf_robot
 @pytest.fixture(scope="session")
 def jaco():
     return load_urdf_robot("jaco", "kinova_description/robots/kinova.urdf")
+
+
+def run_wbopt(monkeypatch, capsys, cwd, *argv) -> tuple[int, str, str]:
+    """`wbopt ARGV` run in-process from `cwd`: (exit status, stdout, stderr)."""
+    from wbopt.run import app
+
+    monkeypatch.chdir(cwd)
+    monkeypatch.setattr(sys, "argv", ["wbopt", *argv])
+    with pytest.raises(SystemExit) as stop:
+        app.main()
+    out = capsys.readouterr()
+    return stop.value.code, out.out, out.err
 
 
 def compose_config(overrides=()):

@@ -13,7 +13,7 @@ from pathlib import Path
 import pandas as pd
 import pytest
 
-from wbopt.run import app
+from tests.conftest import run_wbopt
 from wbopt.run.config_size import MAX_FILE_BYTES, MAX_NODES, load_config_file
 from wbopt.run.precheck import parse_args, precheck
 from wbopt.run.runner import run_job
@@ -24,15 +24,6 @@ ROOT = Path(__file__).resolve().parents[1]
 def check(*argv) -> str | None:
     """The pre-check's one line (None: every job accepted)."""
     return precheck(parse_args(list(argv))[1], list(argv))
-
-
-def run_wbopt(monkeypatch, capsys, cwd, *argv) -> tuple[int, str, str]:
-    monkeypatch.chdir(cwd)
-    monkeypatch.setattr(sys, "argv", ["wbopt", *argv])
-    with pytest.raises(SystemExit) as stop:
-        app.main()
-    out = capsys.readouterr()
-    return stop.value.code, out.out, out.err
 
 
 def snapshot(folder: Path) -> dict:

@@ -12,7 +12,7 @@ import pytest
 from omegaconf import OmegaConf
 
 from wbopt.errors import ConfigError
-from wbopt.run import app
+from tests.conftest import run_wbopt
 from wbopt.run.targets import check_target
 from wbopt.run.verify import main as verify_main
 
@@ -41,15 +41,6 @@ FORBIDDEN = [  # (override, key the one-line error must name)
     ("hydra.job.name=../../../pwned", "hydra.job.name='../../../pwned': must be a plain name"),
     ("optimizer.name=../pwned", "optimizer.name='../pwned': must be a plain name"),
 ]
-
-
-def run_wbopt(monkeypatch, capsys, tmp_path, *args) -> tuple[int, str, str]:
-    monkeypatch.chdir(tmp_path)
-    monkeypatch.setattr(sys, "argv", ["wbopt", *args])
-    with pytest.raises(SystemExit) as stop:
-        app.main()
-    out = capsys.readouterr()
-    return stop.value.code, out.out, out.err
 
 
 def user_experiment(tmp_path: Path, base: str, body: str) -> Path:

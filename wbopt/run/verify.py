@@ -304,13 +304,7 @@ def csv_problems(t: pd.DataFrame, path: Path) -> list[str]:
     problems = []
     for col in t.columns:
         like = t[col]
-        got = _csv_values(raw[str(col)], like)
-        if ptypes.is_bool_dtype(like):
-            want = like.to_numpy(object)
-        elif ptypes.is_numeric_dtype(like):
-            want = like.to_numpy(float).astype(object)
-        else:
-            want = like.astype(object).where(like.notna(), "").map(str).to_numpy(object)
+        got, want = _csv_values(raw[str(col)], like), _as_values(like)
         same = np.array([g == w or (isinstance(g, float) and isinstance(w, float) and math.isnan(g) and math.isnan(w))
                          for g, w in zip(got, want)], bool)
         if not same.all():
@@ -527,13 +521,16 @@ def _cells(got: pd.Series, want: pd.Series, text: bool) -> tuple[np.ndarray, np.
             else np.full(len(got), None, object)
     else:
         g = got.astype(object).where(got.notna(), "").map(str).to_numpy(object)
-    if ptypes.is_bool_dtype(want):
-        w = want.to_numpy(object)
-    elif ptypes.is_numeric_dtype(want):
-        w = want.to_numpy(float).astype(object)
-    else:
-        w = want.astype(object).where(want.notna(), "").map(str).to_numpy(object)
-    return g, w
+    return g, _as_values(want)
+
+
+def _as_values(column: pd.Series) -> np.ndarray:
+    """A column as Python values of its kind: bools, floats, or text (missing text as "")."""
+    if ptypes.is_bool_dtype(column):
+        return column.to_numpy(object)
+    if ptypes.is_numeric_dtype(column):
+        return column.to_numpy(float).astype(object)
+    return column.astype(object).where(column.notna(), "").map(str).to_numpy(object)
 
 
 def table_file_problems(path: Path, want: pd.DataFrame, tol: float) -> list[str]:
