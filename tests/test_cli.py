@@ -125,7 +125,8 @@ def test_the_panda_example_runs_yaml_only_from_its_own_folder(tmp_path):
     run = tmp_path / "runs/panda_wall/uf-cca-seed1,budget=3,sim.duration=0.5"
     best = json.loads((run / "best.json").read_text())
     assert best["feasible"] and len(best["parameters"]) == 15  # 3 tasks × 5 RBFs
-    assert len(best["constraints"]) == 7 * 2 + 7 * 2 + 6 + 1  # joint, torque limits, 6 wall points, diverged
+    # joint, torque limits, 6 wall points, the 11 links' clearance the build adds, diverged
+    assert len(best["constraints"]) == 7 * 2 + 7 * 2 + 6 + 11 + 1
 
 
 EXTENSION = {

@@ -69,7 +69,7 @@ def test_run_folders_and_schema(two_sweeps):
         assert [r if isinstance(r, str) else "" for r in csv["reason"]] == df["reason"].tolist()
         best = json.loads((d / "best.json").read_text())
         cons = pd.read_csv(d / "constraints.csv")
-        assert len(cons) == 12 + 12 + 7 + 1 and set(cons.columns) == {"name", "value"}
+        assert len(cons) == 12 + 12 + 7 + 11 + 1 and set(cons.columns) == {"name", "value"}  # + the links
         if best["feasible"]:
             assert (cons["value"] <= 0).all()
             assert best["fitness"] == pytest.approx(df.loc[df["feasible"], "fitness"].max())
