@@ -315,8 +315,7 @@ def test_replay_validates_a_config_before_building_from_it(robot, tmp_path, caps
     err = capsys.readouterr().err.splitlines()
     assert len(err) == 2 and not built  # neither config reached the builder
     assert err[0].startswith(f"replay: {broken / 'config.yaml'}: robot._target_='os.system': not an allowed target")
-    assert err[1] == (f"replay: {good / 'config.yaml'}: does not validate "
-                      "(AttributeError: 'int' object has no attribute 'keys')")
+    assert err[1] == f"replay: {good / 'config.yaml'}: sim=5: expected a mapping"
     assert not (good / "best.mp4").exists() and snapshot(tmp_path, leave_out=root) == outside
 
 
@@ -382,8 +381,7 @@ def test_sample_an_override_of_the_wrong_kind_is_one_line(tmp_path, capsys, monk
 
     monkeypatch.setattr(sample, "build_experiment", lambda cfg: pytest.fail("built before validating"))
     assert sample.main(["--out", str(tmp_path / "s.csv"), *OVERRIDES, "sim=5"]) == 2
-    assert capsys.readouterr().err == ("sample: error: OVERRIDES='experiment=lwr_table sim.duration=0.1 sim=5': do "
-                                       "not give a valid config (AttributeError: 'int' object has no attribute 'keys')\n")
+    assert capsys.readouterr().err == "sample: error: sim=5: expected a mapping\n"
     assert list(tmp_path.iterdir()) == []
 
 
