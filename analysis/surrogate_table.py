@@ -1,4 +1,4 @@
-"""Fewer rollouts for the same safe result (issue 14): model-based methods against cca on robot
+"""Fewer rollouts for the same safe result: model-based methods against cca on robot
 experiments, from run folders (tables only).
 
     python analysis/surrogate_table.py DIR [--out OUT] [--reference cca] [--at 300] [--target EXPERIMENT=φ ...]
@@ -9,7 +9,7 @@ end (median), the rollouts until the best feasible φ reaches the reference meth
 φ at its largest budget (median over the runs that got there, and their share), the share of
 infeasible rollouts (all of them; after the run's first feasible one, and where that one came),
 whether every best is feasible, the seconds per rollout (simulation and the method's own), the
-share of runs that meet issue 14's goal on their own (best feasible φ after `at` rollouts at or
+share of runs that meet the goal on their own (best feasible φ after `at` rollouts at or
 above the target, and at most `--max-infeasible` of those `at` rollouts infeasible), and whether
 the bests do the job: the hand–goal distance at T of each best
 (median; the worst hand where there are two) and the share of runs whose best is feasible and
@@ -26,7 +26,7 @@ lower bound, and the table then prints "≥" (a run without any counts −∞). 
 target and share reaching it are those of the reference's own budget, also lower bounds: the
 rollouts a screen saves could be spent on. A model-screened method can beat this row only by
 searching better than the reference, not by screening better. (It assumes the reference needs no
-cost of an infeasible candidate, true of cca without its polish, whose runs the README's tables are;
+cost of an infeasible candidate, true of cca without its polish, whose runs docs/optimizers.md's tables are;
 the polish's finite differences read f at infeasible points, which a screen on g alone cannot give.)
 In the figure a bound's curves, of unequal lengths, are padded with their final best.
 """

@@ -1,7 +1,7 @@
 import os
 import sys
 
-# One BLAS thread per test process: the suite runs as two xdist workers on two cores (README),
+# One BLAS thread per test process: the suite runs as two xdist workers on two cores (the README's test command),
 # and the GP methods' small matrices only lose from threads fighting over them. Set before
 # numpy loads, and inherited by the commands the tests start.
 for _var in ("OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS", "MKL_NUM_THREADS"):

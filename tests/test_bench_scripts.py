@@ -1,4 +1,4 @@
-"""The benchmark scripts the README quotes run and report what they claim (tiny sizes)."""
+"""The benchmark scripts docs/performance.md quotes run and report what they claim (tiny sizes)."""
 
 import json
 import subprocess
@@ -41,7 +41,7 @@ def test_bench_standup_times_a_whole_rollout_beside_ten_mujoco_steps_per_control
     assert (one[0]["steps"], one[0]["substeps"], ten[0]["substeps"]) == (100, 1, 10)
     assert ten[0]["status"] == "ok" and ten[0]["t_switch_s"] is None  # still seated at 1 s
     # the floors are timings (4× apart when measured alone): a test only checks they were taken; the
-    # ratio goes to the README from the script, not from a test on a loaded machine (CI saw 1.4×)
+    # ratio goes to docs/performance.md from the script, not from a test on a loaded machine (CI saw 1.4×)
     assert ten[0]["floor_per_step_us"] > 0 and one[0]["floor_per_step_us"] > 0
     assert [line["solver"] for line in ten[1:]] == ["daqp", "proxqp", "quadprog", "osqp"]
     assert all(line["qps"] == 100 and line["wrench_qp_us"] > 0 for line in ten[1:])

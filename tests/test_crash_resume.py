@@ -1,4 +1,4 @@
-"""Crashes and concurrency as they happen (issue 13): SIGKILLs of the whole sweep at random
+"""Crashes and concurrency as they happen: SIGKILLs of the whole sweep at random
 moments, sequential and joblib, then a rerun: no run lost or duplicated, tables identical to an
 uninterrupted sweep, no stray files, no orphan worker; two identical sweeps at once do each job once."""
 

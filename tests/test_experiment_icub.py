@@ -150,7 +150,7 @@ def test_the_two_hand_goals_put_the_forearms_inside_the_check_points_clearance()
     """The straight forearm between each elbow goal and its hand goal (the pose the four reach
     tasks pull to) passes closer to the wall than the one-hand preset's forearm check points
     keep: left 1.59 cm, right 2.95 cm against 3.5 cm — why the two-hand preset constrains the
-    links' meshes instead (README)."""
+    links' meshes instead (docs/results/icub_reach.md)."""
     exp, _ = built("experiment=icub_two_hands")
     wall, tasks = exp.scene["wall"], {t.name: t for t in exp.problem.controller.tasks}
     one_hand, _ = built("experiment=icub_one_hand")

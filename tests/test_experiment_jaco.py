@@ -38,4 +38,4 @@ def test_hand_tuned_profile_is_feasible_and_reaches(exp, cfg):
     ev = exp.problem.evaluate(baseline_params(cfg, exp.problem))
     assert ev.feasible and ev.status == "ok"
     assert ev.final_error < 1e-3  # measured 0.08 mm
-    assert ev.fitness == pytest.approx(-0.26410, abs=1e-4)  # a regression value, recorded; README quotes it
+    assert ev.fitness == pytest.approx(-0.26410, abs=1e-4)  # a regression value, recorded; docs/results/jaco.md quotes it

@@ -213,7 +213,7 @@ def test_the_ufs_start_pushes_the_flange_to_the_goal_and_clips_the_plates_edge()
 
 def test_cca_from_the_ufs_start_reaches_the_goal_under_the_plate_safely(tmp_path):
     """The default optimizer from that start: a feasible best with the flange within 2 cm of p*
-    after 60 rollouts (seed 3; the study's 20 seeds: README)."""
+    after 60 rollouts (seed 3; the study's 20 seeds: docs/results/kuka.md)."""
     out = tmp_path / "reach"
     run_app("experiment=lwr_table", "controller=uf", "seed=3", "budget=60", "video=false", f"hydra.run.dir={out}")
     best = json.loads((out / "best.json").read_text())

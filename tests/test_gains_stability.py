@@ -1,4 +1,4 @@
-"""At which control step, physics step and gains each robot runs stable (issue 9, finding 3).
+"""At which control step, physics step and gains each robot runs stable.
 
 Control at sim.dt with zero-order hold, physics at sim.physics_dt. What the measurements say:
 - Jaco: with the scene in the thesis' frame the framework's gains (Kp 50/10/5) run stable at

@@ -1,4 +1,4 @@
-"""Launchers (issue 13): joblib (tests/test_cli.py), submitit's local launcher as a stand-in for
+"""Launchers: joblib (tests/test_cli.py), submitit's local launcher as a stand-in for
 SLURM, and the SLURM example config, which composes and validates without a cluster."""
 
 import json

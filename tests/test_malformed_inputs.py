@@ -1,4 +1,4 @@
-"""≥ 40 malformed inputs (issue 13), each composed and checked as the command line would be: one
+"""≥ 40 malformed inputs, each composed and checked as the command line would be: one
 line naming the key and the value, before anything is built or simulated."""
 
 import numpy as np

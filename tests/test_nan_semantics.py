@@ -1,4 +1,4 @@
-"""Non-finite values, defined once (issue 13): a NaN or +inf constraint value is a violation
+"""Non-finite values, defined once: a NaN or +inf constraint value is a violation
 (max_violation = inf), a NaN cost is the worst, a −inf cost is rejected; every registered
 optimizer keeps a consistent result on such functions, refuses a NaN start, and leaves no
 thread behind when the function raises. Fuzzed parameter vectors never break a rollout

@@ -1,4 +1,4 @@
-"""Parallel rollouts inside a run (sim.workers, issue 13): the tables, the run folder and the run
+"""Parallel rollouts inside a run (sim.workers): the tables, the run folder and the run
 id are the same for any number of workers."""
 
 import pandas as pd

@@ -1,12 +1,16 @@
-"""Every shell command of the README runs, in order, one scratch folder per `## ` section, with tiny budgets.
+"""Every shell command of the README and of the docs pages runs, with tiny budgets.
 
-The commands are read from the README's ```bash blocks (continuation lines joined, comments
-dropped); only the first two (install + default run, the tests) are left to CI itself. Each
-`wbopt` command keeps its experiments, optimizers, controllers and sweep folders but gets a
-budget of 4 rollouts of 0.2 s, at most 2 seeds per range or list and 2 optuna trials, the COCO runner one instance in
-dimension 2 at budget 2·n, the census 2 samples, the GHC's rest poses 5 starts, so the analysis commands after them read real (small) run folders.
+The commands are read from the ```bash blocks (continuation lines joined, comments dropped). The
+README's first two (install + default run, the tests) are left to CI itself; its other commands
+must stand, in the same order, on the page that explains them (docs/running.md), which runs them.
+Each docs page runs its commands in order in one scratch folder, so that an analysis command reads
+the runs made before it. Each `wbopt` command keeps its experiments, optimizers, controllers and
+sweep folders but gets a budget of 4 rollouts of 0.2 s, at most 2 seeds per range or list and 2
+optuna trials, the COCO runner one instance in dimension 2 at budget 2·n, the census 2 samples,
+the GHC's rest poses 5 starts.
 """
 
+import os
 import re
 import shlex
 import subprocess
@@ -17,12 +21,12 @@ import pytest
 
 ROOT = Path(__file__).resolve().parents[1]
 TINY = ["budget=4", "sim.duration=0.2"]
+PAGES = sorted(p.relative_to(ROOT).as_posix() for p in (ROOT / "docs").rglob("*.md"))
 
 
-def readme_sections() -> dict[str, list[str]]:
-    """`## ` section title → its commands, in README order (the top section holds the first two)."""
-    text = (ROOT / "README.md").read_text()
-    sections, title = {"(top)": []}, "(top)"
+def bash_commands(text: str) -> list[tuple[str, str]]:
+    """(`## ` section title, command) for every command of the text's ```bash blocks, in order."""
+    found, title = [], "(top)"
     for m in re.finditer(r"^## ([^\n]*)$|```bash\n(.*?)```", text, re.S | re.M):
         if m.group(1) is not None:
             title = m.group(1).strip()
@@ -30,12 +34,26 @@ def readme_sections() -> dict[str, list[str]]:
         for line in m.group(2).replace("\\\n", " ").splitlines():
             line = re.sub(r"\s+#.*$", "", line.strip())
             if line and not line.startswith("#"):
-                sections.setdefault(title, []).append(line)
-    return {t: c for t, c in sections.items() if c}
+                found.append((title, line))
+    return found
+
+
+def readme_sections() -> dict[str, list[str]]:
+    """`## ` section title → its commands, in README order (the top section holds the first two)."""
+    sections = {}
+    for title, command in bash_commands((ROOT / "README.md").read_text()):
+        sections.setdefault(title, []).append(command)
+    return sections
 
 
 def readme_commands() -> list[str]:
     return [c for commands in readme_sections().values() for c in commands]
+
+
+def page_commands(page: str) -> list[str]:
+    """A docs page's commands in order, less the README's first two (which CI runs)."""
+    first_two = readme_commands()[:2]
+    return [c for _, c in bash_commands((ROOT / page).read_text()) if c not in first_two]
 
 
 def tiny(argv: list[str]) -> list[str]:
@@ -70,20 +88,36 @@ def test_readme_starts_with_install_and_tests():
         assert ci.read().rstrip().endswith("\n" + commands[1])
 
 
-SECTIONS = [t for t in readme_sections() if t != "(top)"]
+def is_subsequence(short: list[str], long: list[str]) -> bool:
+    rest = iter(long)
+    return all(any(c == d for d in rest) for c in short)
 
 
-def test_the_sections_hold_every_command_after_the_first_two():
-    assert readme_sections()["(top)"] == readme_commands()[:2]
-    assert sum(len(readme_sections()[t]) for t in SECTIONS) == len(readme_commands()) - 2
+def test_the_readme_commands_are_run_on_their_docs_page():
+    """The README shows a selection of docs/running.md's commands, in that page's order."""
+    shown = [c for title, commands in readme_sections().items() if title != "(top)" for c in commands]
+    assert readme_sections()["(top)"] == readme_commands()[:2] and len(shown) == 10
+    assert is_subsequence(shown, page_commands("docs/running.md"))
+
+
+def test_the_readme_stays_short():
+    assert len((ROOT / "README.md").read_text().splitlines()) <= 200
+
+
+RUN_PAGES = [p for p in PAGES if page_commands(p)]
 
 
 @pytest.mark.slow
-@pytest.mark.parametrize("section", SECTIONS, ids=[re.sub(r"\W+", "_", t)[:40].strip("_") for t in SECTIONS])
-def test_every_readme_command_runs(tmp_path, section):
-    """A section's commands in order, in one scratch folder (its analysis reads its own runs)."""
-    (tmp_path / "examples").symlink_to(ROOT / "examples")  # README paths are relative to the checkout
-    for command in readme_sections()[section]:
-        argv = tiny(shlex.split(command))
-        out = subprocess.run(argv, cwd=tmp_path, capture_output=True, text=True, timeout=900)
-        assert out.returncode == 0, f"{command}\n{out.stdout[-1500:]}\n{out.stderr[-3000:]}"
+@pytest.mark.parametrize("page", RUN_PAGES, ids=[p.removeprefix("docs/").removesuffix(".md") for p in RUN_PAGES])
+def test_every_docs_command_runs(tmp_path, page):
+    """A page's commands in order, in one scratch folder (its analysis reads its own runs)."""
+    (tmp_path / "examples").symlink_to(ROOT / "examples")  # paths in the docs are relative to the checkout
+    env = dict(os.environ)
+    for command in page_commands(page):
+        argv = shlex.split(command)
+        if argv[0] == "export":  # a variable for the page's later commands
+            key, _, value = argv[1].partition("=")
+            env[key] = value
+            continue
+        out = subprocess.run(tiny(argv), cwd=tmp_path, env=env, capture_output=True, text=True, timeout=900)
+        assert out.returncode == 0, f"{page}: {command}\n{out.stdout[-1500:]}\n{out.stderr[-3000:]}"

@@ -1,4 +1,4 @@
-"""Configs and run folders may come from someone else (issue 13): a `_target_` that is not one of
+"""Configs and run folders may come from someone else: a `_target_` that is not one of
 wbopt's building blocks, or that the user has not allowed outside any config, is refused with
 one line before anything is imported, and no run writes outside its own folder. Each attack
 below tries to create a file `pwned*` (or print from an import); none may succeed."""

@@ -32,7 +32,7 @@ wall_links:
 # The global task as a constraint (wbopt's, not the thesis'): the hand ends within 2 cm of its goal.
 # Eq. 4.1 sums the error over the 20 s and does not ask where the hand ends; with this constraint cca
 # keeps only motions that finish the task, and its infeasible-start phase (Σ max(0, g)) pulls the
-# hand to the goal. The thesis' problem: ~constraints.goal_reached (README: measured both ways).
+# hand to the goal. The thesis' problem: ~constraints.goal_reached (docs/results/icub_reach.md: measured both ways).
 goal_reached:
   _target_: wbopt.objectives.GoalReached
   frame: ${tasks.r_hand.frame}

@@ -1,5 +1,5 @@
 # Collision with the plate is the only constraint of §4.1.4 (plus rollout_diverged); the LWR's
-# joint limits are not among them (README: the learned reaches exceed them). Links 1, 3, 5
+# joint limits are not among them (docs/results/kuka.md: the learned reaches exceed them). Links 1, 3, 5
 # and 7 (the others have no length in the DH model) are capsules of radius 6 cm along their
 # axes (the links are ~12 cm thick; no mesh ships with the LWR); each keeps
 # 1 cm from the plate at every control step (as verify checks; the thesis' framework sampled its

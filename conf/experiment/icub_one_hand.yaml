@@ -3,7 +3,7 @@
 # Start: the thesis posture at rest. x0 = a uniform random point of the box (the thesis ran its
 # experiments from random initial parameters). Most random profiles take the hand behind the wall
 # but graze it; cca's feasibility phase then picks the basin: its first feasible point either
-# reaches round the corner or stops in front of the edge (README: measured over 10 seeds). From
+# reaches round the corner or stops in front of the edge (docs/results/icub_reach.md: measured over 10 seeds). From
 # the posture task alone (feasible) cca always stayed in front of the edge, 10 cm from the goal.
 # Three independent starts of 300 rollouts each (900 in all), the best kept, reach more often
 # and score better than one of 300 (10 seeds: 50 % vs 40 % within 3 cm, median φ −0.168 vs

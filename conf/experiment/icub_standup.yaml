@@ -8,7 +8,7 @@
 # seated start and standing end (the framework's, [-0.12, 0.016] and [0.36, 0.50], are for its own
 # CoM coordinates). Optimizer: the thesis' two stages (optimizer=bootstrap_cca): the unconstrained
 # (1+1)-CMA-ES on φ_uc from a random point of the box, then CCA on φ_co, exploration 0.1 each.
-# baseline: a hand-chosen trajectory that stands up but grazes three joint limits (README).
+# baseline: a hand-chosen trajectory that stands up but grazes three joint limits (docs/standup.md).
 defaults:
   - icub_standup_handtuned
   - override /optimizer: bootstrap_cca

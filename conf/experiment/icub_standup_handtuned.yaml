@@ -46,7 +46,7 @@ standup:
   # the thigh patches, its top at their height (0.1935 m; the Gazebo chair's top is 0.2075 m).
   seat: {center: [-0.10, -0.068, 0.181], half_size: [0.025, 0.375, 0.0125]}
   # φ_co (Eq. 4.3): weights 1.3 (CoM error), 1 (effort), 3 (backward motion); the thesis does not
-  # give its normalizers: these put the hand-tuned terms near the middle of [0, 1] (README).
+  # give its normalizers: these put the hand-tuned terms near the middle of [0, 1] (docs/standup.md).
   weights: [1.3, 1.0, 3.0]
   eps_max: 320.0      # m·steps (a mean CoM error of 0.27 m over 12 s; hand-tuned: 144)
   u_max: 6.6e5        # N²m² (hand-tuned: 3.3e5)

@@ -5,7 +5,7 @@
 # task as constraints (both hands within 2 cm of their goals at T); the links' meshes keep 2 mm
 # from the wall (constraints/icub_two_hands.yaml). From the posture task alone (feasible, the
 # preset before) the worse hand ended 14 cm short (median of 10): the forearm check points ruled
-# out every pose near the goals (README).
+# out every pose near the goals (docs/results/icub_reach.md).
 defaults:
   - override /robot: icub_upper
   - override /scene: icub_wall

@@ -10,6 +10,6 @@ sim:
 # ends < 1 mm from its goal, φ = -0.2641 (tests/test_experiment_jaco.py checks both).
 baseline: [0, 0, 3, 12, 12,   12, 12, 12, 6, 0,   12, 12, 0, 0, 0]
 # Every method starts from the hand-tuned profile (the thesis' "fixed init", §4.1.3): from
-# all priorities at zero cca presses the hand against the wall in most seeds (README).
+# all priorities at zero cca presses the hand against the wall in most seeds (docs/results/jaco.md).
 optimizer:
   x0: baseline

@@ -8,7 +8,7 @@
 # The error is weighted 3:1 against the effort, as the thesis' framework does for the iCub
 # (φ = −(3·err + effort)/4; Eq. 4.1 in the text weighs them 1:1). The reaching pose holds the
 # torso bent, which costs effort: at 1:1, φ ranked some motions hovering 7-10 cm from the goal
-# above ones that end on it; at 3:1, 4 of 10 seeds end within 3 cm instead of 2 (README).
+# above ones that end on it; at 3:1, 4 of 10 seeds end within 3 cm instead of 2 (docs/results/icub_reach.md).
 _target_: wbopt.objectives.ReachingFitness
 frame: ${tasks.r_hand.frame}
 goal: ${tasks.r_hand.goal}

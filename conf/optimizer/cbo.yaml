@@ -12,4 +12,4 @@ make:
   max_points: 300       # above, the models use the 300 points nearest to the incumbent
   n_sobol: 512          # Sobol starts of the acquisition maximizer (then L-BFGS-B on the best 3)
   xi: 0.0               # EI's exploration margin, in cost units
-  analytic_gradient: false  # true: L-BFGS-B on the exact gradient (higher acquisition values, worse g07: README)
+  analytic_gradient: false  # true: L-BFGS-B on the exact gradient (higher acquisition values, worse g07: docs/optimizers.md)

@@ -6,5 +6,5 @@
 # above the plate's near edge and both at once stop it above the plate. Infeasible as it is (the
 # wrist's capsule clips the plate's edge by 1.75 cm); cca's feasibility phase mends it. Before,
 # from the idle start (all α = 0) 1 of 10 seeds found the way under the plate, and from four
-# random starts with the goal as a constraint 1 of 4 (README).
+# random starts with the goal as a constraint 1 of 4 (docs/results/kuka.md).
 x0: [0, 12, 0, 0, 0,   0, 0, 0, 0, 0]   # ee_w0..w4, posture_w0..w4

@@ -5,7 +5,7 @@ An initial design of `initial_points` scrambled Sobol points in the box (the sta
 first when `use_x0`), then one point per iteration: the maximizer of ECI = PF·EI over the
 box once a feasible point is known, of PF = Π P(g_j ≤ 0) before, polished by L-BFGS-B on
 forward differences; `analytic_gradient` polishes with the exact gradient instead, which finds
-higher acquisition values but gave worse g07 results (README). Nothing keeps the samples
+higher acquisition values but gave worse g07 results (docs/optimizers.md). Nothing keeps the samples
 feasible (the thesis' Fig. 3.19: CBO violates heavily); the best feasible one is kept.
 """
 

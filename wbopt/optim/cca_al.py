@@ -1,7 +1,7 @@
 """CCA first, then pycma's augmented Lagrangian from CCA's best feasible point, within one budget.
 
 On COCO's bbob-constrained suite `cca` reaches more targets than pycma's AL up to 100·d
-evaluations in every dimension, and fewer by 1000·d from 3-D on (README): the (1+1)-CMA-ES
+evaluations in every dimension, and fewer by 1000·d from 3-D on (docs/optimizers.md): the (1+1)-CMA-ES
 learns the ill-conditioned functions' covariance slowly, the (μ/μ_w, λ)-CMA-ES's rank-μ update
 faster. This method runs `cca` for `cca_fraction` of the budget and hands over its best
 feasible point (its least violating one while none is feasible) and its current step size

@@ -3,7 +3,7 @@ once the AL's largest standard deviation is below 1e-3 of the box width, then th
 
 On bbob-constrained at 1000·d the polish is where the AL loses targets: the last digits on the
 smooth functions (sphere, ellipsoids, discus, linear slope), which the ES approaches linearly and
-a quasi-Newton step on finite differences reaches in a few iterations (README). The result stays
+a quasi-Newton step on finite differences reaches in a few iterations (docs/optimizers.md). The result stays
 the best feasible point over all stages.
 """
 
