@@ -1,34 +1,92 @@
 """Every preset composes and instantiates; bad input stops with one line, before simulating."""
 
+import functools
 import subprocess
 import sys
 from pathlib import Path
 
 import pytest
 
+import numpy as np
+from omegaconf import OmegaConf
+
 from tests.conftest import compose_config
 from wbopt.errors import ConfigError
-from wbopt.run.build import prepare
+from wbopt.optim import derive_seed
+from wbopt.run.build import build_experiment, make_optimizer, prepare, start_point
+from wbopt.run.validate import validate_config
 
 CONF = Path(__file__).resolve().parents[1] / "conf"
 EXPERIMENTS = sorted(p.stem for p in (CONF / "experiment").glob("*.yaml"))
 OPTIMIZERS = sorted(p.stem for p in (CONF / "optimizer").glob("*.yaml"))
 
 
+@functools.cache
+def experiment_preset(experiment):
+    """An experiment preset composed once (default optimizer), validated, and its experiment built."""
+    cfg = compose_config([f"experiment={experiment}", "seed=4"])
+    validate_config(cfg)
+    return cfg, build_experiment(cfg)
+
+
+@functools.cache
+def optimizer_preset(optimizer):
+    """An optimizer preset composed once, on the default experiment, and validated."""
+    cfg = compose_config([f"optimizer={optimizer}", "seed=4"])
+    validate_config(cfg)
+    return cfg
+
+
+def experiment_optimizer_keys(experiment) -> dict:
+    """What an experiment preset sets under `optimizer:` (its start, restarts), read from its file, then its
+    start for the default controller (start/<experiment>_uf.yaml) where it has one."""
+    node = OmegaConf.load(CONF / "experiment" / f"{experiment}.yaml").get("optimizer") or {}
+    start = CONF / "start" / f"{experiment}_uf.yaml"
+    return OmegaConf.to_container(OmegaConf.merge(node, OmegaConf.load(start) if start.is_file() else {}))
+
+
 @pytest.mark.parametrize("experiment", EXPERIMENTS)
-@pytest.mark.parametrize("optimizer", OPTIMIZERS)
-def test_every_preset_composes_and_instantiates(experiment, optimizer):
-    cfg = compose_config([f"experiment={experiment}", f"optimizer={optimizer}", "seed=4"])
-    if cfg.optimizer.x0 == "baseline" and cfg.baseline is None:
-        with pytest.raises(ConfigError) as err:  # nothing hand-tuned to evaluate
-            prepare(cfg)
-        assert str(err.value) == "baseline=None: this experiment has no hand-tuned profile"
-        return
-    exp, opt = prepare(cfg)
+def test_every_experiment_preset_composes_and_instantiates(experiment):
+    cfg, exp = experiment_preset(experiment)
+    x0 = start_point(cfg, exp.problem, np.random.default_rng(derive_seed(cfg.seed, "x0")))
+    opt = make_optimizer(cfg, exp.problem.dimension, x0, exp.problem.bounds)
     try:
         assert opt.ask().shape[1] == exp.problem.dimension
     finally:
-        opt.close()  # the scipy methods' threads (COBYQA's holds scipy's process-wide lock)
+        opt.close()
+
+
+@pytest.mark.parametrize("optimizer", OPTIMIZERS)
+def test_every_optimizer_preset_instantiates_on_every_experiment(optimizer):
+    """Each optimizer preset (composed once) with each experiment (composed and built once): the preset's
+    node with the experiment's own `optimizer:` keys on top, as Hydra merges them, then the start and the
+    optimizer made as `prepare` makes them."""
+    preset = optimizer_preset(optimizer).optimizer
+    for experiment in EXPERIMENTS:
+        cfg, exp = experiment_preset(experiment)
+        cfg = cfg.copy()
+        cfg.optimizer = OmegaConf.merge(preset, experiment_optimizer_keys(experiment))
+        problem = exp.problem
+        seed_rng = np.random.default_rng(derive_seed(cfg.seed, "x0"))
+        if cfg.optimizer.x0 == "baseline" and cfg.baseline is None:
+            with pytest.raises(ConfigError) as err:  # nothing hand-tuned to evaluate
+                start_point(cfg, problem, seed_rng)
+            assert str(err.value) == "baseline=None: this experiment has no hand-tuned profile"
+            continue
+        opt = make_optimizer(cfg, problem.dimension, start_point(cfg, problem, seed_rng), problem.bounds)
+        try:
+            assert opt.ask().shape[1] == problem.dimension, experiment
+        finally:
+            opt.close()  # the scipy methods' threads (COBYQA's holds scipy's process-wide lock)
+
+
+def test_an_optimizer_preset_composed_with_an_experiment_is_the_merge_the_grid_uses():
+    """The grid above merges instead of composing each pair: the same node as Hydra's composition."""
+    for experiment, optimizer in [("icub_one_hand", "cmaes"), ("g07", "handtuned"), ("lwr_table", "bocma"),
+                                  ("icub_standup", "pycma_al")]:
+        composed = compose_config([f"experiment={experiment}", f"optimizer={optimizer}", "seed=4"])
+        merged = OmegaConf.merge(optimizer_preset(optimizer).optimizer, experiment_optimizer_keys(experiment))
+        assert composed.optimizer == merged, (experiment, optimizer)
 
 
 CONTROLLERS = sorted(p.stem for p in (CONF / "controller").glob("*.yaml"))
