@@ -20,7 +20,7 @@ import pandas as pd
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))  # run as a script
 from common import dir_and_out, finished_runs, markdown_section, save_csv  # noqa: E402
-from study_381 import add_quartiles, cell, plot, settling_time  # noqa: E402
+from study_381 import add_quartiles, plot, settling_time  # noqa: E402
 
 TARGETS = (1e-2, 1e-4)
 

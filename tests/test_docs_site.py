@@ -28,3 +28,30 @@ def test_the_site_builds_strictly(tmp_path):
                           "-d", str(tmp_path / "site")], capture_output=True, text=True, timeout=300)
     assert out.returncode == 0, out.stderr[-3000:]
     assert (tmp_path / "site" / "index.html").is_file() and (tmp_path / "site" / "results" / "jaco" / "index.html").is_file()
+
+
+def test_the_durations_section_is_generated_from_a_junit_file(tmp_path):
+    import runpy
+    import sys as _sys
+
+    junit = tmp_path / "junit.xml"
+    junit.write_text('<testsuites><testsuite tests="3" failures="0" errors="0" skipped="1" time="90.0">'
+                     '<testcase classname="tests.test_a" name="test_x" time="50.5"/>'
+                     '<testcase classname="tests.test_a" name="test_y" time="10.0"/>'
+                     '<testcase classname="tests.test_b" name="test_z" time="2.0"><skipped/></testcase>'
+                     '</testsuite></testsuites>')
+    page = tmp_path / "tests.md"
+    page.write_text("# T\n\n<!-- durations:start -->\nold\n<!-- durations:end -->\ntail\n")
+    argv = _sys.argv
+    try:
+        _sys.argv = ["test_durations.py", str(junit), "--page", str(page)]
+        try:
+            runpy.run_path(str(ROOT / "analysis" / "test_durations.py"), run_name="__main__")
+        except SystemExit as stop:
+            assert stop.code == 0
+    finally:
+        _sys.argv = argv
+    text = page.read_text()
+    assert "old" not in text and text.endswith("<!-- durations:end -->\ntail\n")
+    assert "3 tests (1 skipped, 0 failed, 0 errors) in **1.5 min** wall; 1.0 min of test time" in text
+    assert "| 50.5 | `tests/test_a.py::test_x` |" in text and "| 60.5 | `test_a` |" in text

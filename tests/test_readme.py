@@ -10,6 +10,7 @@ optuna trials, the COCO runner one instance in dimension 2 at budget 2·n, the c
 the GHC's rest poses 5 starts.
 """
 
+import json
 import os
 import re
 import shlex
@@ -110,14 +111,21 @@ RUN_PAGES = [p for p in PAGES if page_commands(p)]
 @pytest.mark.slow
 @pytest.mark.parametrize("page", RUN_PAGES, ids=[p.removeprefix("docs/").removesuffix(".md") for p in RUN_PAGES])
 def test_every_docs_command_runs(tmp_path, page):
-    """A page's commands in order, in one scratch folder (its analysis reads its own runs)."""
+    """A page's commands in order, in one scratch folder (its analysis reads its own runs), one after the other
+    in one Python process (tests/command_runner.py: each runs as its own `__main__`, as `python -m` would)."""
     (tmp_path / "examples").symlink_to(ROOT / "examples")  # paths in the docs are relative to the checkout
-    env = dict(os.environ)
+    env, commands = dict(os.environ), []
     for command in page_commands(page):
         argv = shlex.split(command)
-        if argv[0] == "export":  # a variable for the page's later commands
+        if argv[0] == "export":  # set for the whole process, so it must come before the page's commands
+            assert not commands, f"{page}: an export after a command: {command}"
             key, _, value = argv[1].partition("=")
             env[key] = value
-            continue
-        out = subprocess.run(tiny(argv), cwd=tmp_path, env=env, capture_output=True, text=True, timeout=900)
-        assert out.returncode == 0, f"{page}: {command}\n{out.stdout[-1500:]}\n{out.stderr[-3000:]}"
+        else:
+            commands.append(tiny(argv))
+    out = subprocess.run([sys.executable, str(ROOT / "tests" / "command_runner.py")], input=json.dumps(commands),
+                         cwd=tmp_path, env=env, capture_output=True, text=True, timeout=1800)
+    results = [json.loads(line) for line in out.stdout.splitlines() if line.startswith("{")]
+    failed = [r for r in results if r["code"] != 0]
+    assert out.returncode == 0 and not failed and len(results) == len(commands), (
+        f"{page}: {failed[0]['argv'] if failed else ''}\n{failed[0]['output'] if failed else ''}\n{out.stderr[-3000:]}")

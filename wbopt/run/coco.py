@@ -24,7 +24,6 @@ import time
 from contextlib import contextmanager
 from pathlib import Path
 
-import numpy as np
 import yaml
 
 from wbopt.errors import ConfigError
