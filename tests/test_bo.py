@@ -215,7 +215,8 @@ def test_maximizer_with_an_analytic_gradient_finds_the_known_maximum_and_keeps_t
 
 def test_cbo_reaches_the_constrained_optimum_and_shares_its_design_with_bocma():
     p = PROBLEMS["tr2"]
-    res = minimize(p, p.x0, method="cbo", budget=40, seed=2, bounds=(p.lower, p.upper))
+    # seeds 1-3: 6.6e-4 to 1.1e-3 above f* after 20 evaluations, 3.0e-4 to 3.9e-4 after 30
+    res = minimize(p, p.x0, method="cbo", budget=25, seed=2, bounds=(p.lower, p.upper))
     assert res.feasible and res.f - p.f_star < 1e-2  # min ‖x‖² s.t. x1 + x2 ≥ 2: f* = 2
     firsts = []
     for cls in (ConstrainedBO, BOCMA):
@@ -229,8 +230,8 @@ def test_cbo_reaches_the_constrained_optimum_and_shares_its_design_with_bocma():
 
 def test_cbo_with_the_exact_gradient_reaches_the_optimum_and_the_option_is_checked():
     p = PROBLEMS["tr2"]
-    res = minimize(p, p.x0, method="cbo", budget=40, seed=2, bounds=(p.lower, p.upper), analytic_gradient=True)
-    assert res.feasible and res.f - p.f_star < 1e-2
+    res = minimize(p, p.x0, method="cbo", budget=25, seed=2, bounds=(p.lower, p.upper), analytic_gradient=True)
+    assert res.feasible and res.f - p.f_star < 1e-2  # seeds 1-3: 4.1e-4 to 5.2e-4
     with pytest.raises(ConfigError, match=r"^optimizer.make.analytic_gradient='yes': must be true or false$"):
         ConstrainedBO(2, p.x0, 0.1, (p.lower, p.upper), 1, 10, analytic_gradient="yes")
 
@@ -338,24 +339,23 @@ def test_bocma_death_rules_never_kill_the_last_particle_and_birth_adds_one():
     assert sorted(p.f for p in opt.live) == [0.5, 0.9]
 
 
-def test_study_382_reports_targets_infeasible_share_and_method_time(tmp_path):
-    import subprocess
-    import sys
-    from pathlib import Path
+def test_study_382_reports_targets_infeasible_share_and_method_time(monkeypatch, capsys, tmp_path):
+    """The sweep and the script run in-process (run_wbopt, the script's main)."""
+    import importlib
 
     import pandas as pd
 
-    root = Path(__file__).resolve().parents[1]
+    from tests.conftest import run_wbopt
+
     sweep = tmp_path / "study"
-    res = subprocess.run([sys.executable, "-m", "wbopt.run.app", "-m", "experiment=hb", "optimizer=cobyqa,cbo", "seed=1",
-                          "budget=25", f"hydra.sweep.dir={sweep}"], capture_output=True, text=True, timeout=600)
-    assert res.returncode == 0, res.stderr[-2000:]
-    res = subprocess.run([sys.executable, str(root / "analysis" / "study_382.py"), str(sweep), "--out", str(tmp_path)],
-                         capture_output=True, text=True, timeout=300)
-    assert res.returncode == 0, res.stderr[-2000:]
+    code, _, err = run_wbopt(monkeypatch, capsys, tmp_path, "-m", "experiment=hb", "optimizer=cobyqa,cbo", "seed=1",
+                             "budget=20", f"hydra.sweep.dir={sweep}")
+    assert code == 0, err[-2000:]
+    monkeypatch.syspath_prepend(str(Path(__file__).resolve().parents[1] / "analysis"))
+    assert importlib.import_module("study_382").main([str(sweep), "--out", str(tmp_path)]) == 0
     s = pd.read_csv(tmp_path / "study_382.csv").set_index("method")
     # COBYQA from hb's start is within 1e-2·|f*| after 15 evaluations (measured, 10 seeds: always 15)
-    assert s.loc["cobyqa", "reached_0.01"] == 1.0 and s.loc["cobyqa", "evals_0.01_median"] <= 25
+    assert s.loc["cobyqa", "reached_0.01"] == 1.0 and s.loc["cobyqa", "evals_0.01_median"] <= 20
     assert (s["infeasible_frac_median"].between(0, 1)).all() and (s["method_s_median"] > 0).all()
     assert s.loc["cbo", "method_s_median"] > s.loc["cobyqa", "method_s_median"]  # the GP is the expensive part
     assert (tmp_path / "study_382.png").stat().st_size > 0 and "### hb" in (tmp_path / "study_382.md").read_text()

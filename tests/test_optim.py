@@ -3,6 +3,7 @@
 import numpy as np
 import pytest
 
+from tests.optimizer_tolerances import HALFSPACE
 from wbopt.errors import ConfigError
 from wbopt.optim import REGISTRY, CMAESDeathPenalty, OnePlusOneCCA, derive_seed
 
@@ -26,34 +27,39 @@ def run(opt, fun=sphere_with_halfspace, check=None):
     return opt.result
 
 
-def make(name, x0, seed=3, budget=None, **kw):
+def make(name, x0, seed=3, budget=None, n=N, **kw):
     cls = REGISTRY[name].cls
-    budget = REGISTRY[name].test_budget if budget is None else budget
+    budget = HALFSPACE[name][1] if budget is None else budget
     if cls is CMAESDeathPenalty:
         kw.setdefault("death_cost", 1e6)
-    return cls(N, x0, 0.1, (LO, HI), seed, budget, **kw)
+    return cls(n, x0, 0.1, (np.full(n, -5.0), np.full(n, 5.0)), seed, budget, **kw)
 
 
 @pytest.mark.parametrize("name", REGISTRY.methods())
 def test_reaches_known_optimum_feasibly(name):
-    tolerance = REGISTRY[name].halfspace_tolerance  # stated in the registry, with why
+    n, budget, tolerance = HALFSPACE[name]  # stated in tests/optimizer_tolerances.py, with why
     assert tolerance > 0
-    res = run(make(name, np.full(N, 2.0)))
+    res = run(make(name, np.full(n, 2.0), budget=budget, n=n))
     assert res.feasible and res.x[0] >= 1.0
     assert 1.0 <= res.cost <= 1.0 + tolerance
-    np.testing.assert_allclose(res.x, np.eye(N)[0], atol=np.sqrt(tolerance) * 2)
+    np.testing.assert_allclose(res.x, np.eye(n)[0], atol=np.sqrt(tolerance) * 2)
 
 
 def test_cca_beats_rejection_on_an_active_constraint():
-    cca = [run(make("cca", np.full(N, 2.0), seed=s)).cost for s in range(3)]
-    rej = [run(make("oneplusone", np.full(N, 2.0), seed=s)).cost for s in range(3)]
+    # 1000 evaluations, seeds 0-2: cca 2.0e-9 above f* (from 1000 on, as at 3000), rejection 7.6e-3 to 1.1e-2
+    # (4.7e-4 to 6.9e-4 at 3000: it creeps along the constraint)
+    cca = [run(make("cca", np.full(N, 2.0), seed=s, budget=1000)).cost for s in range(3)]
+    rej = [run(make("oneplusone", np.full(N, 2.0), seed=s, budget=1000)).cost for s in range(3)]
     assert max(cca) < 1.0 + 1e-6 < min(rej)
 
 
 @pytest.mark.parametrize("name", list(REGISTRY))
 def test_identical_seeds_identical_histories(name):
-    def history(seed):
-        opt = make(name, np.full(N, 2.0), seed=seed, budget=40 if REGISTRY[name].model_based else 200)
+    # the model-based methods: 5 design points, then 15 GP steps (a hyperparameter refit among them)
+    budget = 20 if REGISTRY[name].model_based else 200
+
+    def history(seed, budget=budget):
+        opt = make(name, np.full(N, 2.0), seed=seed, budget=budget)
         xs = []
         while not opt.stop():
             X = opt.ask()
@@ -61,20 +67,25 @@ def test_identical_seeds_identical_histories(name):
             opt.tell(X, *sphere_with_halfspace(X))
         return np.vstack(xs)
 
-    np.testing.assert_array_equal(history(5), history(5))
+    first = history(5)
+    np.testing.assert_array_equal(first, history(5))
     if not REGISTRY[name].deterministic:
-        assert not np.array_equal(history(5), history(6))
+        # another seed changes the start of the run already (the design's Sobol scramble, the first draws)
+        other = history(6, budget=min(budget, 8))
+        assert not np.array_equal(first[: len(other)], other)
 
 
 @pytest.mark.parametrize("name", list(REGISTRY))
 def test_budget_is_respected(name):
-    opt = make(name, np.full(N, 2.0), budget=37)
+    # one point per ask for the model-based methods: 9 is their 5-point design and 4 GP steps; 37 cuts a batch
+    budget = 9 if REGISTRY[name].model_based else 37
+    opt = make(name, np.full(N, 2.0), budget=budget)
     calls = 0
     while not opt.stop():
         X = opt.ask()
         calls += len(X)
         opt.tell(X, *sphere_with_halfspace(X))
-    assert calls == (1 if name == "handtuned" else 37) == opt.result.evaluations
+    assert calls == (1 if name == "handtuned" else budget) == opt.result.evaluations
 
 
 def test_slsqp_stops_when_converged_and_counts_fd_evaluations():
@@ -273,3 +284,21 @@ def test_cca_feasibility_cost_weight_leaves_the_infeasible_region_at_better_poin
     with pytest.raises(ConfigError) as err:
         OnePlusOneCCA(N, np.zeros(N), 0.1, (LO, HI), 1, 10, feasibility_cost_weight=-1.0)
     assert str(err.value) == "optimizer.make.feasibility_cost_weight=-1.0: must be finite and >= 0"
+
+
+def test_the_registry_names_each_methods_family_and_origin_and_imports_none_until_used():
+    import subprocess
+    import sys
+
+    code = ("import sys, wbopt.optim as o; "
+            "assert not [m for m in sys.modules if m.startswith('wbopt.optim.') and m.split('.')[2] not in "
+            "('base', 'registry')], sorted(sys.modules); "
+            "cls = o.REGISTRY['cmaes'].cls; assert cls is o.CMAESDeathPenalty and 'wbopt.optim.cmaes_death' in sys.modules; "
+            "assert 'wbopt.optim.bocma' not in sys.modules")
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=120)
+    assert out.returncode == 0, out.stderr[-2000:]
+    thesis = {n for n, e in REGISTRY.items() if e.origin == "thesis"}
+    assert thesis == {"cca", "cmaes", "cmaes_vc", "cmaes_ac", "slsqp", "bootstrap_cca", "cbo", "bocma", "handtuned"}
+    assert {e.family for e in REGISTRY.values()} == {"evolution strategy", "local", "Bayesian", "hybrid", "baseline"}
+    for name, entry in REGISTRY.items():  # every dotted name resolves to the class the package exports
+        assert entry.cls.__name__ == entry.target.rpartition(".")[2], name

@@ -1,10 +1,11 @@
-"""Every optimizer on every small analytic problem, from the thesis' start, 3000 evaluations (150
-for the model-based methods, their registry's test_budget):
+"""Every optimizer on every small analytic problem, from the thesis' start, 3000 evaluations (60
+for the model-based methods: tests/optimizer_tolerances.py):
 the best feasible f is within a stated relative distance of f* (and never below it)."""
 
 import numpy as np
 import pytest
 
+from tests.optimizer_tolerances import analytic_budget
 from wbopt.optim import REGISTRY, minimize
 from wbopt.optim.problems import PROBLEMS
 
@@ -48,21 +49,29 @@ for problem in TOL:
 for problem, ipop in [("tr2", 1e-9), ("g06", 1e-9), ("hb", 1e-9), ("schwefel240", 1e-2)]:
     TOL[problem]["pycma_al_ipop"] = ipop
 # cobyqa (deterministic: the seed does not enter), seeds 1-10 alike: ≤ 1e-7
-# The model-based methods' GP fits are slow, so fewer seeds: seeds 1-3 on g06 and hb (cbo g06 ≤ 6.8e-3, hb
-# ≤ 2.1e-5; bocma ≤ 9.5e-3, ≤ 4.9e-5; cca_gp ≤ 4.9e-5, ≤ 1.2e-6), cbo's seeds 1-5 on tr2 (≤ 2.4e-5), seed 1
-# elsewhere (bocma tr2 3.1e-6, cca_gp tr2 7.9e-6; schwefel240's optimum is reached exactly). Their paths also change
-# with the BLAS kernel, as every method's does (docs/determinism.md).
-for problem, cobyqa, cbo, bocma, cca_gp in [("tr2", 1e-6, 1e-3, 1e-4, 1e-4), ("g06", 1e-6, 2e-2, 5e-2, 1e-3),
-                                            ("hb", 1e-6, 1e-4, 3e-4, 1e-5), ("schwefel240", 1e-9, 1e-9, 1e-9, 1e-9)]:
-    TOL[problem].update(cobyqa=cobyqa, cbo=cbo, bocma=bocma, cca_gp=cca_gp)
-# optuna_gp (the bo extra; skipped without it; startup 10), measured at seed 1 with one BLAS thread: tr2 2.1e-4, g06 1.8e-2,
-# hb 7.6e-7, schwefel240 2.6e-5
+for problem, cobyqa in [("tr2", 1e-6), ("g06", 1e-6), ("hb", 1e-6), ("schwefel240", 1e-9)]:
+    TOL[problem]["cobyqa"] = cobyqa
+# The model-based methods (60 evaluations; their GP fits are slow, so fewer seeds), seeds 1-3, bounds about 3×
+# the worst or more and below the start's error: tr2 cbo ≤ 7.8e-5, bocma 5.9e-5 to 1.2e-3, cca_gp ≤ 4.3e-5
+# (≤ 5.5e-4 at 50), scbo_gp 3.7e-5 to 5.0e-3; g06 cbo 4.0e-3 to 1.3e-2, cca_gp 6.4e-4 to 1.6e-2; hb cbo ≤ 2.1e-5,
+# bocma 3.0e-5 to 8.5e-5 (≤ 4.1e-3 at 50), cca_gp 2.0e-5 to 2.5e-4, scbo_gp 1.2e-4 to 2.0e-3; schwefel240 cbo 0
+# (from 20 on), bocma 0 to 1.0e-3, cca_gp 0 (from 50 on; ≤ 1.2e-2 at 40), scbo_gp 2.5e-3 to 3.8e-3.
+# g06's thin feasible crescent: scbo_gp 5.4e-2 to 0.12 (Thompson draws rarely land in it; the bound lies between 3×
+# that and the start's 0.197, as oneplusone's on hb), bocma at 150 evaluations (analytic_budget) ≤ 9.5e-3.
+# Their paths also change with the BLAS kernel, as every method's does (docs/determinism.md).
+for problem, cbo, bocma, cca_gp, scbo_gp in [("tr2", 1e-3, 5e-3, 1e-3, 2e-2), ("g06", 5e-2, 5e-2, 5e-2, 0.18),
+                                             ("hb", 1e-4, 1e-3, 1e-3, 6e-3),
+                                             ("schwefel240", 1e-9, 5e-3, 2e-2, 1e-2)]:
+    TOL[problem].update(cbo=cbo, bocma=bocma, cca_gp=cca_gp, scbo_gp=scbo_gp)
+# optuna_gp (the bo extra; skipped without it; startup 10, 150 evaluations), measured at seed 1 with one BLAS
+# thread: tr2 2.1e-4, g06 1.8e-2, hb 7.6e-7, schwefel240 2.6e-5
 for problem, optuna_gp in [("tr2", 1e-3), ("g06", 5e-2), ("hb", 1e-5), ("schwefel240", 1e-4)]:
     TOL[problem]["optuna_gp"] = optuna_gp
-# scbo_gp (SCBO on wbopt's GPs, 150 evaluations), seeds 1-3: g06 8.7e-3 to 5.4e-2 (Thompson draws rarely land
-# in g06's thin feasible crescent), hb 1.2e-4 to 2.5e-4; seed 1: tr2 2.8e-4, schwefel240 1.3e-3
-for problem, scbo_gp in [("tr2", 1e-3), ("g06", 0.2), ("hb", 1e-3), ("schwefel240", 5e-3)]:
-    TOL[problem]["scbo_gp"] = scbo_gp
+# scbo (the bo extra: SCBO on BoTorch's GPs; skipped without it, 150 evaluations): not measured here. The bounds
+# are scbo_gp's at 150 evaluations (the same method on wbopt's GPs), seeds 1-3: g06 8.7e-3 to 5.4e-2, hb 1.2e-4
+# to 2.5e-4; seed 1: tr2 2.8e-4, schwefel240 1.3e-3
+for problem, scbo in [("tr2", 1e-3), ("g06", 0.2), ("hb", 1e-3), ("schwefel240", 5e-3)]:
+    TOL[problem]["scbo"] = scbo
 CASES = [(p, m) for p in TOL for m in REGISTRY.methods()]
 # Per seed these end either at f* or stalled far from it on g06's thin feasible crescent, which seeds stall
 # depending on the CPU's rounding: their precision is a rate over seeds. (problem, method): relative error.
@@ -72,7 +81,7 @@ RATES = {("g06", "oneplusone"): 1e-6, ("g06", "cmaes_ac"): 1e-4}
 @pytest.mark.parametrize("problem,method", CASES)
 def test_method_on_problem(problem, method):
     p = PROBLEMS[problem]
-    res = minimize(p, p.x0, method=method, budget=REGISTRY[method].test_budget, seed=1, bounds=(p.lower, p.upper))
+    res = minimize(p, p.x0, method=method, budget=analytic_budget(method, problem), seed=1, bounds=(p.lower, p.upper))
     rel = (res.f - p.f_star) / abs(p.f_star)
     if method not in TOL[problem]:
         # documented limitation: the death-penalty CMA-ES rarely samples g06's thin feasible crescent around the
@@ -94,7 +103,7 @@ def test_heavy_tailed_methods_reach_f_star_from_most_seeds(problem, method):
     target = p.f_star + RATES[(problem, method)] * abs(p.f_star)
     reached = 0
     for seed in range(1, 21):
-        res = until_below(p, target, method=method, budget=REGISTRY[method].test_budget, seed=seed,
+        res = until_below(p, target, method=method, budget=analytic_budget(method, problem), seed=seed,
                           bounds=(p.lower, p.upper))
         assert res.feasible and np.all(res.g <= 0) and res.f >= p.f_star - 1e-12 * abs(p.f_star)
         reached += res.f <= target

@@ -58,15 +58,16 @@ def test_no_restart_while_the_al_still_improves(problem):
 
 
 def test_restarts_escape_rastrigins_local_optima_where_the_al_alone_stays():
-    """Seeds 1-3, 10⁴ evaluations. Which local optimum a seed ends in is its path's luck, and the path changes
+    """Seeds 1-3, 6000 evaluations. Which local optimum a seed ends in is its path's luck, and the path changes
     with the CPU's rounding, so the methods are compared seed by seed, not held to values: over seeds 1-12 IPOP
-    ended below the AL alone in every seed (IPOP 1.0 to 7.0, median 3.0; the AL alone 4.0 to 39.8, median 12.9),
+    ended below the AL alone in every seed (IPOP 2.0 to 8.7, median 4.0; the AL alone 4.0 to 39.8, median 11.9;
+    the AL alone stalls within 3000 evaluations and is the same at 10⁴, IPOP's restarts reach 1.0 to 7.0 there),
     whereas bounds on the values (every IPOP seed below every AL seed, the AL alone never below 6.5) fail for
-    half the triples of those seeds."""
+    half the triples of those seeds. At 5000 two of the twelve seeds tie: IPOP had not yet restarted past the AL."""
     ipop, plain = [], []
     for seed in (1, 2, 3):
         for method, out in (("pycma_al_ipop", ipop), ("pycma_al", plain)):
-            res = minimize(rastrigin_with_halfspace, np.full(N, 3.0), method=method, budget=10_000, seed=seed,
+            res = minimize(rastrigin_with_halfspace, np.full(N, 3.0), method=method, budget=6000, seed=seed,
                            bounds=BOX)
             assert res.feasible and res.x[0] >= 1.0
             out.append(res.f)

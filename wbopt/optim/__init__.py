@@ -1,59 +1,70 @@
-"""Ask/tell optimizers (pycma's contract) for constrained black boxes."""
+"""Ask/tell optimizers (pycma's contract) for constrained black boxes.
+
+The registry names every method with its family and its origin: `thesis` for the methods Modugno
+(2017) runs (CMA-ES with death penalty, vanilla and adaptive penalties, (1+1)-CMA-ES with CCA,
+fmincon's SQP as `slsqp`, CBO, BO-CMA-ES, the bootstrap), `library` for other libraries' methods
+run as comparisons, `wbopt` for this project's own variants. A class is imported when it is first
+used (`REGISTRY[name].cls`, or `wbopt.optim.Name`), so that reading a config does not load every
+method's dependencies.
+"""
+
+import importlib
 
 from wbopt.optim.base import OptimResult, Optimizer, derive_seed
-from wbopt.optim.bocma import BOCMA
-from wbopt.optim.bootstrap_cca import BootstrapCCA
-from wbopt.optim.cbo import ConstrainedBO
-from wbopt.optim.cca import OnePlusOneCCA
-from wbopt.optim.cca_al import CCAThenAL
-from wbopt.optim.cca_al_sqp import CCAThenALThenSQP
-from wbopt.optim.cca_gp import SurrogateScreenedCCA
-from wbopt.optim.cmaes_death import CMAESDeathPenalty
-from wbopt.optim.cmaes_penalty import CMAESAdaptivePenalty, CMAESVanillaPenalty
-from wbopt.optim.cobyqa import COBYQABaseline
-from wbopt.optim.oneplusone import OnePlusOneCMA
-from wbopt.optim.optuna_gp import OptunaGP
-from wbopt.optim.pycma_al import PycmaAugmentedLagrangian
-from wbopt.optim.pycma_al_ipop import PycmaALIPOP
-from wbopt.optim.restarts import Restarts
-from wbopt.optim.scbo import SCBO
-from wbopt.optim.scbo_gp import SCBOOnGP
-from wbopt.optim.slsqp import SLSQPBaseline
-from wbopt.optim.single_evaluation import SingleEvaluation
-from wbopt.optim.stages import Stage, Stages
-
 from wbopt.optim.registry import OptimizerEntry, OptimizerRegistry
 
-from wbopt.optim.minimize import MinimizeResult, minimize  # noqa: E402 (uses REGISTRY lazily)
+# public name → module that defines it (imported on first access, PEP 562)
+_LAZY = {
+    "BOCMA": "bocma", "BootstrapCCA": "bootstrap_cca", "ConstrainedBO": "cbo", "OnePlusOneCCA": "cca",
+    "CCAThenAL": "cca_al", "CCAThenALThenSQP": "cca_al_sqp", "SurrogateScreenedCCA": "cca_gp",
+    "CMAESDeathPenalty": "cmaes_death", "CMAESAdaptivePenalty": "cmaes_penalty",
+    "CMAESVanillaPenalty": "cmaes_penalty", "COBYQABaseline": "cobyqa", "OnePlusOneCMA": "oneplusone",
+    "OptunaGP": "optuna_gp", "PycmaAugmentedLagrangian": "pycma_al", "PycmaALIPOP": "pycma_al_ipop",
+    "Restarts": "restarts", "SCBO": "scbo", "SCBOOnGP": "scbo_gp", "SLSQPBaseline": "slsqp",
+    "SingleEvaluation": "single_evaluation", "Stage": "stages", "Stages": "stages",
+    "MinimizeResult": "minimize", "minimize": "minimize",
+}
 
-# Tolerances on f − f* after 3000 evaluations of min ‖x‖² s.t. x_1 ≥ 1 in 10-D (tests/test_optim.py).
-# The (1+1)-CMA-ES that only rejects infeasible candidates stalls on the active constraint (the
-# failure Arnold & Hansen's CCA was made for). Penalty methods rank slightly infeasible points
-# well, so their best *feasible* point lags; the adaptive penalty also penalizes g ∈ [−ε, 0].
+
+def __getattr__(name: str):
+    module = _LAZY.get(name)
+    if module is None:
+        raise AttributeError(f"module 'wbopt.optim' has no attribute '{name}'")
+    value = getattr(importlib.import_module(f"wbopt.optim.{module}"), name)
+    globals()[name] = value
+    return value
+
+
+def __dir__():
+    return sorted(set(globals()) | set(_LAZY))
+
+
 REGISTRY = OptimizerRegistry()
-REGISTRY.register("cca", OnePlusOneCCA, halfspace_tolerance=1e-6)
-REGISTRY.register("cmaes", CMAESDeathPenalty, halfspace_tolerance=1e-6)
-REGISTRY.register("cmaes_vc", CMAESVanillaPenalty, halfspace_tolerance=5e-4)
-REGISTRY.register("cmaes_ac", CMAESAdaptivePenalty, halfspace_tolerance=3e-3)
-REGISTRY.register("oneplusone", OnePlusOneCMA, halfspace_tolerance=2e-3)
-REGISTRY.register("slsqp", SLSQPBaseline, deterministic=True, halfspace_tolerance=1e-6)
-REGISTRY.register("pycma_al", PycmaAugmentedLagrangian, halfspace_tolerance=1e-6)
-REGISTRY.register("bootstrap_cca", BootstrapCCA, halfspace_tolerance=1e-6)
-REGISTRY.register("cobyqa", COBYQABaseline, deterministic=True, halfspace_tolerance=1e-6)
-REGISTRY.register("cca_al", CCAThenAL, halfspace_tolerance=1e-6)
-REGISTRY.register("pycma_al_ipop", PycmaALIPOP, halfspace_tolerance=1e-6)
-REGISTRY.register("cca_al_sqp", CCAThenALThenSQP, halfspace_tolerance=1e-6)
-# Model-based: GPs updated every evaluation, so the tests give them 150, not 3000, evaluations
-# (measured on the half-space sphere at 150, seeds 1-5: cbo f − f* ≤ 0.020, bocma ≤ 0.67, cca_gp ≤ 0.94).
-REGISTRY.register("cbo", ConstrainedBO, halfspace_tolerance=0.03, model_based=True)
-REGISTRY.register("bocma", BOCMA, halfspace_tolerance=1.0, model_based=True)
-REGISTRY.register("cca_gp", SurrogateScreenedCCA, halfspace_tolerance=1.5, model_based=True)
-REGISTRY.register("scbo_gp", SCBOOnGP, halfspace_tolerance=0.03, model_based=True)
-# Optional (the bo extra): skipped by the tests where it is not installed (OptunaGP.missing()).
-REGISTRY.register("optuna_gp", OptunaGP, halfspace_tolerance=0.03, model_based=True)
-REGISTRY.register("scbo", SCBO, halfspace_tolerance=0.03, model_based=True)
-REGISTRY.register("handtuned", SingleEvaluation, baseline=True, deterministic=True)
+for _name, _cls, _family, _origin, _kw in [
+    ("cca", "OnePlusOneCCA", "evolution strategy", "thesis", {}),
+    ("cmaes", "CMAESDeathPenalty", "evolution strategy", "thesis", {}),
+    ("cmaes_vc", "CMAESVanillaPenalty", "evolution strategy", "thesis", {}),
+    ("cmaes_ac", "CMAESAdaptivePenalty", "evolution strategy", "thesis", {}),
+    ("oneplusone", "OnePlusOneCMA", "evolution strategy", "wbopt", {}),
+    ("slsqp", "SLSQPBaseline", "local", "thesis", {"deterministic": True}),
+    ("pycma_al", "PycmaAugmentedLagrangian", "evolution strategy", "library", {}),
+    ("bootstrap_cca", "BootstrapCCA", "hybrid", "thesis", {}),
+    ("cobyqa", "COBYQABaseline", "local", "library", {"deterministic": True}),
+    ("cca_al", "CCAThenAL", "hybrid", "wbopt", {}),
+    ("pycma_al_ipop", "PycmaALIPOP", "evolution strategy", "wbopt", {}),
+    ("cca_al_sqp", "CCAThenALThenSQP", "hybrid", "wbopt", {}),
+    # model-based: GPs updated every evaluation (seconds per ask at a few hundred points)
+    ("cbo", "ConstrainedBO", "Bayesian", "thesis", {"model_based": True}),
+    ("bocma", "BOCMA", "Bayesian", "thesis", {"model_based": True}),
+    ("cca_gp", "SurrogateScreenedCCA", "Bayesian", "wbopt", {"model_based": True}),
+    ("scbo_gp", "SCBOOnGP", "Bayesian", "wbopt", {"model_based": True}),
+    # optional (the bo extra): refused in one line where it is not installed (OptunaGP.missing())
+    ("optuna_gp", "OptunaGP", "Bayesian", "library", {"model_based": True}),
+    ("scbo", "SCBO", "Bayesian", "library", {"model_based": True}),
+    ("handtuned", "SingleEvaluation", "baseline", "thesis", {"baseline": True, "deterministic": True}),
+]:
+    REGISTRY.register(_name, f"wbopt.optim.{_LAZY[_cls]}.{_cls}", family=_family, origin=_origin, **_kw)
+del _name, _cls, _family, _origin, _kw
 
-__all__ = ["REGISTRY", "BOCMA", "BootstrapCCA", "CCAThenAL", "CCAThenALThenSQP", "COBYQABaseline", "ConstrainedBO", "Stage", "Stages", "OptimizerEntry", "OptimizerRegistry", "CMAESAdaptivePenalty", "CMAESDeathPenalty", "CMAESVanillaPenalty", "MinimizeResult",
-           "OnePlusOneCCA", "OnePlusOneCMA", "OptimResult", "OptunaGP", "Optimizer", "PycmaALIPOP", "PycmaAugmentedLagrangian",
-           "Restarts", "SCBO", "SCBOOnGP", "SLSQPBaseline", "SingleEvaluation", "SurrogateScreenedCCA", "derive_seed", "minimize"]
+__all__ = ["REGISTRY", "OptimResult", "Optimizer", "OptimizerEntry", "OptimizerRegistry", "derive_seed",
+           *sorted(_LAZY)]

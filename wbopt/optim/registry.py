@@ -1,43 +1,50 @@
 """The one registry of optimizers: names, classes, whether each is a search method or a baseline.
 
 `minimize()`, the COCO runner and the YAML group (`optimizer/<name>.yaml`, whose `name` must
-be the registered one when it is registered) all read it; the tests read each method's stated
-tolerance from it. A name is registered once: a second class under a taken name is refused.
+be the registered one when it is registered) all read it. An entry says what the method is: its
+class (by dotted name, imported when first used), its family and its origin (`thesis`, `library`
+or `wbopt`); what the tests allow it (budgets, tolerances) is the tests' own
+(tests/optimizer_tolerances.py). A name is registered once: a second class under a taken name is
+refused.
 """
 
 from __future__ import annotations
 
+import importlib
 from dataclasses import dataclass
 
 from wbopt.errors import ConfigError
+
+FAMILIES = ("evolution strategy", "local", "Bayesian", "hybrid", "baseline")
+ORIGINS = ("thesis", "library", "wbopt")
 
 
 @dataclass(frozen=True)
 class OptimizerEntry:
     name: str
-    cls: type
+    target: str                      # module.Class
+    family: str = "evolution strategy"
+    origin: str = "wbopt"            # thesis: a method the thesis runs; library: another library's; wbopt: ours
     baseline: bool = False           # evaluates a given point; not a search method
     deterministic: bool = False      # no random draws: the seed changes nothing
-    halfspace_tolerance: float = 0.0  # f − f* allowed on the 10-D sphere with an active half-space (tests)
     model_based: bool = False        # fits GP models every few evaluations: seconds, not µs, per ask
 
     @property
-    def test_budget(self) -> int:
-        """Evaluations the tests give it on the analytic problems."""
-        return 150 if self.model_based else 3000
-
-    @property
-    def target(self) -> str:
-        return f"{self.cls.__module__}.{self.cls.__qualname__}"
+    def cls(self) -> type:
+        module, _, name = self.target.rpartition(".")
+        return getattr(importlib.import_module(module), name)
 
 
 class OptimizerRegistry(dict):
     """name → OptimizerEntry; `register` refuses a taken name."""
 
-    def register(self, name: str, cls: type, **kw) -> OptimizerEntry:
-        if name in self and self[name].cls is not cls:
+    def register(self, name: str, cls: type | str, **kw) -> OptimizerEntry:
+        target = cls if isinstance(cls, str) else f"{cls.__module__}.{cls.__qualname__}"
+        if name in self and self[name].target != target:
             raise ConfigError("optimizer.name", name, f"already registered to {self[name].target}")
-        self[name] = OptimizerEntry(name, cls, **kw)
+        if kw.get("family", FAMILIES[0]) not in FAMILIES or kw.get("origin", "wbopt") not in ORIGINS:
+            raise ConfigError("optimizer.name", name, f"family must be one of {FAMILIES}, origin one of {ORIGINS}")
+        self[name] = OptimizerEntry(name, target, **kw)
         return self[name]
 
     def methods(self) -> list[str]:
@@ -54,6 +61,6 @@ class OptimizerRegistry(dict):
         entry = self.get(name)
         if entry is None:
             return
-        exported = {entry.target, f"wbopt.optim.{entry.cls.__qualname__}"}
+        exported = {entry.target, f"wbopt.optim.{entry.target.rpartition('.')[2]}"}
         if target not in exported:
             raise ConfigError("optimizer.name", name, f"already registered to {entry.target}, not {target}")

@@ -199,7 +199,6 @@ def _config_key(cfg: DictConfig) -> str:
 def precheck(args: argparse.Namespace, argv: list[str]) -> str | None:
     """Compose, validate and build every job of the parsed command line; a one-line error or None."""
     from wbopt.errors import ConfigError
-    from wbopt.run.build import prepare
     from wbopt.run.validate import validate_config
 
     label = ""
@@ -209,6 +208,8 @@ def precheck(args: argparse.Namespace, argv: list[str]) -> str | None:
             validate_config(cfg)
             key = _config_key(cfg)
             if key not in built:
+                from wbopt.run.build import prepare  # the layers' imports, paid once a job composes
+
                 prepare(cfg)
                 built.add(key)
     except Exception as exc:  # noqa: BLE001 - ours, or Hydra/OmegaConf composition errors: one line
