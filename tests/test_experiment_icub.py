@@ -1,7 +1,7 @@
 """The iCub wall experiments (§4.2): sizes, the feasible start, Eq. 4.2, and a small safety study."""
 
+import importlib
 import os
-import subprocess
 import sys
 from pathlib import Path
 
@@ -9,14 +9,14 @@ import numpy as np
 import pandas as pd
 import pytest
 
-from tests.conftest import compose_config
+from tests.conftest import compose_config, run_wbopt
 from wbopt.objectives import MultiReachingFitness
 from wbopt.run.build import prepare
 from wbopt.sim.rollout import Trajectory
 
 ROOT = Path(__file__).resolve().parents[1]
-BUDGET = int(os.environ.get("WBOPT_E2E_BUDGET", "8"))
-DURATION = float(os.environ.get("WBOPT_E2E_DURATION", "2.0"))
+BUDGET = int(os.environ.get("WBOPT_E2E_BUDGET", "4"))
+DURATION = float(os.environ.get("WBOPT_E2E_DURATION", "0.5"))
 
 
 def built(*overrides):
@@ -69,9 +69,10 @@ def test_two_hand_fitness_is_eq_4_2(jaco):
 
 def test_cca_reaches_feasibility_from_a_random_start():
     """The feasible-start phase: from a random (infeasible) point the incumbent's violation goes to 0."""
+    # seed 2's incumbent is feasible from rollout 18 (measured): the 22 after it check that it stays so
     exp, opt = built("experiment=icub_one_hand", "~constraints.goal_reached", "optimizer=cca", "optimizer.x0=random",
                      "optimizer.restarts=1",
-                     "seed=2", "sim.duration=2.0", "budget=150")
+                     "seed=2", "sim.duration=2.0", "budget=40")
     p = exp.problem
     assert not p.evaluate(opt.x0).feasible
     violations = []
@@ -84,26 +85,31 @@ def test_cca_reaches_feasibility_from_a_random_start():
     assert all(b <= a for a, b in zip(violations, violations[1:]))  # the parent's violation never grows
 
 
-def test_safety_study_end_to_end(tmp_path):
-    """The thesis' safety study (without the goal constraints, which holding the start violates)."""
+def test_safety_study_end_to_end(tmp_path, monkeypatch, capsys):
+    """The thesis' safety study (without the goal constraints, which holding the start violates): the
+    sweeps, verify and analysis/icub_safety.py in-process, at the smallest budget and rollouts that
+    fill every column and figure (no videos: the study reads none)."""
+    from wbopt.run.verify import main as verify
+
     out = tmp_path / "icub"
     common = ["optimizer=cca,cmaes_vc", "seed=1,2", "optimizer.x0=lower", "optimizer.restarts=1",
               # all priorities 0: a feasible start (gravity compensation)
-              f"budget={BUDGET}", f"sim.duration={DURATION}"]
+              f"budget={BUDGET}", f"sim.duration={DURATION}", "video=false"]
     for experiment in (["experiment=icub_one_hand", "~constraints.goal_reached"],
                        ["experiment=icub_two_hands", "~constraints.r_hand_reached", "~constraints.l_hand_reached"]):
-        args = ["-m", *experiment, *common, f"hydra.sweep.dir={out / experiment[0][11:]}"]
-        res = subprocess.run([sys.executable, "-m", "wbopt.run.app", *args], capture_output=True, text=True, timeout=900)
-        assert res.returncode == 0, res.stderr[-3000:]
-    res = subprocess.run([sys.executable, "-m", "wbopt.run.verify", str(out)], capture_output=True, text=True,
-                         timeout=600)
-    assert res.returncode == 0, res.stderr
-    assert "| icub_two_hands | uf | cca | 2 | 97 | 0 |" in res.stdout
-    res = subprocess.run([sys.executable, str(ROOT / "analysis" / "icub_safety.py"), str(out)],
-                         capture_output=True, text=True, timeout=300)
-    assert res.returncode == 0, res.stderr
+        code, _, err = run_wbopt(monkeypatch, capsys, tmp_path, "-m", *experiment, *common,
+                                 f"hydra.sweep.dir={out / experiment[0][11:]}")
+        assert code == 0, err[-3000:]
+    code = verify([str(out)])
+    res = capsys.readouterr()
+    assert code == 0, res.err
+    assert "| icub_two_hands | uf | cca | 2 | 97 | 0 |" in res.out
+    sys.path.insert(0, str(ROOT / "analysis"))
+    code = importlib.import_module("icub_safety").main([str(out)])
+    res = capsys.readouterr()
+    assert code == 0, res.err
     s = pd.read_csv(out / "icub_safety.csv").set_index(["experiment", "method"])
-    assert (out / "icub_safety.md").read_text() in res.stdout + "\n"  # the printed tables, kept beside the CSV
+    assert (out / "icub_safety.md").read_text() in res.out + "\n"  # the printed tables, kept beside the CSV
     assert (s["runs"] == 2).all() and (s["source"] == "verify").all()
     for e in ("icub_one_hand", "icub_two_hands"):  # cca from the feasible start never holds an infeasible point
         assert s.loc[(e, "cca"), "runs_best_violates"] == 0 and s.loc[(e, "cca"), "runs_incumbent_ever_infeasible"] == 0

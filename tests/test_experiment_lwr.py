@@ -1,10 +1,11 @@
 """The LWR experiments: lwr_table (UF vs GHC, §4.1.4) and RB1/RB2 (§3.8), end to end at small budgets."""
 
+import importlib
 import json
 import os
-import subprocess
 import sys
 from pathlib import Path
+from types import SimpleNamespace
 
 import numpy as np
 import pandas as pd
@@ -13,14 +14,14 @@ import yaml
 from omegaconf import OmegaConf
 from scipy.stats import ks_2samp
 
-from tests.conftest import compose_config
+from tests.conftest import compose_config, run_wbopt
 from wbopt.objectives import JointVelocityLimits, ReachingFitness
 from wbopt.run.build import prepare
 from wbopt.sim.rollout import Trajectory
 
 ROOT = Path(__file__).resolve().parents[1]
-BUDGET = int(os.environ.get("WBOPT_E2E_BUDGET", "8"))
-DURATION = float(os.environ.get("WBOPT_E2E_DURATION", "2.0"))
+BUDGET = int(os.environ.get("WBOPT_E2E_BUDGET", "4"))
+DURATION = float(os.environ.get("WBOPT_E2E_DURATION", "0.5"))
 
 
 def problem_of(*overrides):
@@ -106,18 +107,36 @@ def test_max_abs_effort_fitness(jaco):
     assert f.value(traj, pts) == pytest.approx(-0.5 * (0.4 + 0.5))
 
 
-def run_app(*args):
-    res = subprocess.run([sys.executable, "-m", "wbopt.run.app", *args], capture_output=True, text=True, timeout=900)
-    assert res.returncode == 0, res.stderr[-3000:]
-    return res
+@pytest.fixture
+def app(monkeypatch, capsys, tmp_path):
+    """`wbopt ARGS` in-process; it must succeed."""
+    def run(*args):
+        code, _, err = run_wbopt(monkeypatch, capsys, tmp_path, *args)
+        assert code == 0, err[-3000:]
+    return run
 
 
-def test_lwr_table_study_end_to_end(tmp_path):
+@pytest.fixture
+def tool(capsys):
+    """`python analysis/NAME.py ARGV` (NAME a script) or `python -m NAME ARGV` (NAME a module) in-process:
+    returncode, stdout, stderr."""
+    sys.path.insert(0, str(ROOT / "analysis"))
+
+    def run(name, *argv):
+        capsys.readouterr()
+        code = importlib.import_module(name).main([str(a) for a in argv])
+        out = capsys.readouterr()
+        return SimpleNamespace(returncode=code, stdout=out.out, stderr=out.err)
+    return run
+
+
+def test_lwr_table_study_end_to_end(tmp_path, app, tool):
+    """The sweep and analysis/lwr_table.py at the smallest budget and rollouts that fill every column (no
+    videos: the table reads none); the table's means and KS test recomputed from the run folders."""
     out = tmp_path / "lt"
-    run_app("-m", "experiment=lwr_table", "controller=uf,ghc", "seed=1,2", f"budget={BUDGET}",
-            f"sim.duration={DURATION}", f"hydra.sweep.dir={out}")
-    res = subprocess.run([sys.executable, str(ROOT / "analysis" / "lwr_table.py"), str(out), "--out", str(tmp_path)],
-                         capture_output=True, text=True, timeout=120)
+    app("-m", "experiment=lwr_table", "controller=uf,ghc", "seed=1,2", f"budget={BUDGET}",
+        f"sim.duration={DURATION}", "video=false", f"hydra.sweep.dir={out}")
+    res = tool("lwr_table", out, "--out", tmp_path)
     assert res.returncode == 0, res.stderr
     s = pd.read_csv(tmp_path / "lwr_table.csv").set_index("controller")
     assert list(s.index) == ["ghc", "uf"] and (s["runs"] == 2).all()
@@ -133,12 +152,12 @@ def test_lwr_table_study_end_to_end(tmp_path):
     assert (tmp_path / "lwr_table.md").read_text() in res.stdout + "\n"  # the printed table, kept beside the CSV
 
 
-def test_rb_benchmarks_through_study_381(tmp_path):
+def test_rb_benchmarks_through_study_381(tmp_path, app, tool):
+    """The sweep, analysis/study_381.py and verify in-process (no videos: nothing here reads them)."""
     out = tmp_path / "rb"
-    run_app("-m", "experiment=rb1,rb2", "optimizer=cca,slsqp", "seed=1", f"budget={BUDGET}",
-            f"sim.duration={DURATION}", f"hydra.sweep.dir={out}")
-    res = subprocess.run([sys.executable, str(ROOT / "analysis" / "study_381.py"), str(out), "--out", str(tmp_path)],
-                         capture_output=True, text=True, timeout=120)
+    app("-m", "experiment=rb1,rb2", "optimizer=cca,slsqp", "seed=1", f"budget={BUDGET}",
+        f"sim.duration={DURATION}", "video=false", f"hydra.sweep.dir={out}")
+    res = tool("study_381", out, "--out", tmp_path)
     assert res.returncode == 0, res.stderr
     s = pd.read_csv(tmp_path / "study_381.csv").set_index(["problem", "method"])
     assert set(s.index) == {(b, m) for b in ("rb1", "rb2") for m in ("cca", "slsqp")}
@@ -150,8 +169,7 @@ def test_rb_benchmarks_through_study_381(tmp_path):
         b = json.loads(best.read_text())
         assert len(b["constraints"]) in (37, 59)  # with links 1, 3, 5, 7's clearance from each wall
     # the independent check re-simulates every best from config.yaml + best.json
-    verify = [sys.executable, "-m", "wbopt.run.verify", str(out)]
-    res = subprocess.run(verify, capture_output=True, text=True, timeout=300)
+    res = tool("wbopt.run.verify", out)
     assert res.returncode == 0, res.stderr
     v = pd.read_csv(out / "verify.csv")
     assert len(v) == 4 and (v["fitness_diff"] == 0).all()
@@ -162,7 +180,7 @@ def test_rb_benchmarks_through_study_381(tmp_path):
     b = json.loads(best.read_text())
     b["fitness"] += 0.01
     best.write_text(json.dumps(b))
-    res = subprocess.run(verify, capture_output=True, text=True, timeout=300)
+    res = tool("wbopt.run.verify", out)
     assert res.returncode == 1 and "no feasible logged evaluation has best.json's fitness" in res.stderr
 
 
@@ -211,11 +229,11 @@ def test_the_ufs_start_pushes_the_flange_to_the_goal_and_clips_the_plates_edge()
     assert list(hit) == ["table_lwr_link_7_link"] and hit["table_lwr_link_7_link"] == pytest.approx(0.0287, abs=5e-4)
 
 
-def test_cca_from_the_ufs_start_reaches_the_goal_under_the_plate_safely(tmp_path):
+def test_cca_from_the_ufs_start_reaches_the_goal_under_the_plate_safely(tmp_path, app):
     """The default optimizer from that start: a feasible best with the flange within 2 cm of p*
     after 60 rollouts (seed 3; the study's 20 seeds: docs/results/kuka.md)."""
     out = tmp_path / "reach"
-    run_app("experiment=lwr_table", "controller=uf", "seed=3", "budget=60", "video=false", f"hydra.run.dir={out}")
+    app("experiment=lwr_table", "controller=uf", "seed=3", "budget=60", "video=false", f"hydra.run.dir={out}")
     best = json.loads((out / "best.json").read_text())
     assert best["feasible"] and best["final_errors_m"][0] < 0.02
 

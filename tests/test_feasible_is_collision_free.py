@@ -4,8 +4,6 @@ step), since every obstacle gets a LinkClearance over every link by default; wit
 the check points alone (`links: []`) it need not, and verify's check reports it."""
 
 import json
-import subprocess
-import sys
 from pathlib import Path
 
 import coal
@@ -14,7 +12,7 @@ import pandas as pd
 import pinocchio as pin
 import pytest
 
-from tests.conftest import compose_config
+from tests.conftest import compose_config, run_wbopt
 from wbopt.errors import ConfigError
 from wbopt.objectives import LinkClearance
 from wbopt.run.build import build_experiment, prepare, start_point
@@ -216,19 +214,20 @@ def test_every_obstacle_without_a_link_clearance_gets_one_over_every_link():
 
 
 @pytest.mark.slow
-def test_a_panda_run_and_verify_agree(tmp_path):
-    """The YAML-only Panda, two seeds of a short run through the command line: verify re-simulates each
-    best, finds none of the feasible ones colliding, and counts the links' constraints."""
+def test_a_panda_run_and_verify_agree(tmp_path, monkeypatch, capsys):
+    """The YAML-only Panda, two seeds of a short run through the command line (the app and verify
+    in-process, no videos): verify re-simulates each best, finds none of the feasible ones colliding,
+    and counts the links' constraints."""
+    from wbopt.run.verify import main as verify
+
     runs = tmp_path / "runs"
-    cmd = [sys.executable, "-m", "wbopt.run.app", "-m", "--config-dir", str(PANDA), "experiment=panda_wall",
-           "seed=1,2", "budget=8", "sim.duration=3", "video=false", f"hydra.sweep.dir={runs}"]
-    res = subprocess.run(cmd, capture_output=True, text=True, timeout=300, cwd=tmp_path)
-    assert res.returncode == 0, res.stderr[-3000:]
+    code, _, err = run_wbopt(monkeypatch, capsys, tmp_path, "-m", "--config-dir", str(PANDA), "experiment=panda_wall",
+                             "seed=1,2", "budget=8", "sim.duration=3", "video=false", f"hydra.sweep.dir={runs}")
+    assert code == 0, err[-3000:]
     bests = [json.loads(p.read_text()) for p in runs.rglob("best.json")]
     assert len(bests) == 2 and all(b["feasible"] for b in bests)
-    res = subprocess.run([sys.executable, "-m", "wbopt.run.verify", str(runs)], capture_output=True, text=True,
-                         timeout=300)
-    assert res.returncode == 0, res.stderr
+    code = verify([str(runs)])
+    assert code == 0, capsys.readouterr().err
     v = pd.read_csv(runs / "verify.csv")
     assert len(v) == 2 and (v["constraints"] == 46).all() and (v["violated"] == 0).all()
     assert (v["link_distance"] > 0).all() and not v["link_collision"].any()

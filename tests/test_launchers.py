@@ -2,23 +2,22 @@
 SLURM, and the SLURM example config, which composes and validates without a cluster."""
 
 import json
-import subprocess
-import sys
 from pathlib import Path
 
 import pytest
 
+from tests.conftest import run_wbopt
 from wbopt.run.precheck import parse_args, precheck
 
 ROOT = Path(__file__).resolve().parents[1]
 
 
-def test_a_sweep_through_submitit_local_runs_every_job(tmp_path):
+def test_a_sweep_through_submitit_local_runs_every_job(tmp_path, monkeypatch, capsys):
+    """The sweep is started in-process; submitit runs each (one-rollout) job in its own process."""
     pytest.importorskip("hydra_plugins.hydra_submitit_launcher")
-    out = subprocess.run([sys.executable, "-m", "wbopt.run.app", "-m", "experiment=g06", "budget=3", "seed=1,2",
-                          "hydra/launcher=submitit_local", "hydra.launcher.timeout_min=5"],
-                         cwd=tmp_path, capture_output=True, text=True, timeout=300)
-    assert out.returncode == 0, out.stderr[-3000:]
+    code, _, err = run_wbopt(monkeypatch, capsys, tmp_path, "-m", "experiment=g06", "budget=1", "seed=1,2",
+                             "hydra/launcher=submitit_local", "hydra.launcher.timeout_min=5")
+    assert code == 0, err[-3000:]
     status = sorted(json.loads(p.read_text())["status"] for p in (tmp_path / "runs/g06").rglob("status.json"))
     assert status == ["done", "done"]
 

@@ -1,10 +1,9 @@
 """The full-geometry collision check: known answers, the pruning's exactness, and verify reporting it."""
 
 import json
-import subprocess
-import sys
 import time
 from pathlib import Path
+from types import SimpleNamespace
 
 import coal
 import numpy as np
@@ -12,7 +11,7 @@ import pandas as pd
 import pinocchio as pin
 import pytest
 
-from tests.conftest import compose_config
+from tests.conftest import compose_config, run_wbopt
 from wbopt.errors import ConfigError
 from wbopt.objectives import LinkCollisionCheck, ObstacleDistance
 from wbopt.objectives.link_collision import TOLERANCE
@@ -248,7 +247,18 @@ def test_hand_tuned_jaco_profile_clears_the_wall_with_every_link(capsys):
                           for n, v in zip(res.links, res.distance[:, 0])))
 
 
-def test_verify_reports_a_feasible_best_whose_link_crosses_an_obstacle_left_to_check_points(tmp_path, jaco):
+def verify(capsys, *argv) -> SimpleNamespace:
+    """`python -m wbopt.run.verify ARGV` in-process: returncode, stdout, stderr."""
+    from wbopt.run.verify import main
+
+    capsys.readouterr()
+    code = main([str(a) for a in argv])
+    out = capsys.readouterr()
+    return SimpleNamespace(returncode=code, stdout=out.out, stderr=out.err)
+
+
+def test_verify_reports_a_feasible_best_whose_link_crosses_an_obstacle_left_to_check_points(tmp_path, jaco,
+                                                                                             monkeypatch, capsys):
     """A hand-tuned run with a probe box whose edge cuts the forearm at the start, half-way between two
     check points. Left to the check points (`links: []`; the check points watch the wall only), the
     best is called feasible and verify reports the link in the probe: the gap of that cheaper choice.
@@ -257,17 +267,15 @@ def test_verify_reports_a_feasible_best_whose_link_crosses_an_obstacle_left_to_c
     center = ",".join(f"{c:.6f}" for c in (elbow + wrist) / 2 - [0.15, 0.0, 0.0])
     probe = f"+scene.probe={{_target_:wbopt.sim.Box,center:[{center}],size:[0.3,0.3,0.01]}}"
     alone = "+constraints.probe_links={_target_:wbopt.objectives.LinkClearance,obstacle:probe,links:[]}"
-    app = [sys.executable, "-m", "wbopt.run.app", "experiment=jaco_wall", "optimizer=handtuned", "sim.duration=0.3",
-           "video=false", probe]
+    app = ["experiment=jaco_wall", "optimizer=handtuned", "sim.duration=0.3", "video=false", probe]
     for name, extra in (("points", [alone]), ("links", [])):
-        res = subprocess.run([*app, *extra, f"hydra.run.dir={tmp_path / name / 'run'}"], capture_output=True,
-                             text=True, timeout=300, cwd=tmp_path)
-        assert res.returncode == 0, res.stderr[-3000:]
+        code, _, err = run_wbopt(monkeypatch, capsys, tmp_path, *app, *extra,
+                                 f"hydra.run.dir={tmp_path / name / 'run'}")
+        assert code == 0, err[-3000:]
     assert json.loads((tmp_path / "points" / "run" / "best.json").read_text())["feasible"]
     best = json.loads((tmp_path / "links" / "run" / "best.json").read_text())
     assert not best["feasible"] and best["constraints"]["probe_j2s6s200_link_3_link"] > 0.002
-    verify = [sys.executable, "-m", "wbopt.run.verify", str(tmp_path)]
-    res = subprocess.run(verify, capture_output=True, text=True, timeout=300)
+    res = verify(capsys, tmp_path)
     assert res.returncode == 1
     line = [ln for ln in res.stderr.splitlines() if "meets obstacle" in ln]
     assert len(line) == 1 and str(tmp_path / "points") in line[0] and "at t = 0 s" in line[0]
@@ -282,5 +290,5 @@ def test_verify_reports_a_feasible_best_whose_link_crosses_an_obstacle_left_to_c
     assert str(tmp_path / "links") not in res.stderr
     # a clearance that is not a distance is refused before any simulation
     for flag, value in (("--clearance", "nan"), ("--capsule-radius", "0"), ("--stride", "0")):
-        res = subprocess.run([*verify, flag, value], capture_output=True, text=True, timeout=300)
+        res = verify(capsys, tmp_path, flag, value)
         assert res.returncode == 2 and res.stderr.startswith(f"verify: error: {flag}=") and "Traceback" not in res.stderr

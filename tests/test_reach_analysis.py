@@ -1,9 +1,11 @@
-"""analysis/reach_table.py and reach_figs.py on hand-written run folders with exactly known values."""
+"""analysis/reach_table.py, reach_figs.py and surrogate_table.py on hand-written run folders with exactly
+known values; each script's main() is called in-process."""
 
+import importlib
 import json
-import subprocess
 import sys
 from pathlib import Path
+from types import SimpleNamespace
 
 import numpy as np
 import pandas as pd
@@ -11,6 +13,7 @@ import pytest
 import yaml
 
 ROOT = Path(__file__).resolve().parents[1]
+sys.path.insert(0, str(ROOT / "analysis"))
 JOINTS = ["j1", "j2"]
 WALL = {"_target_": "wbopt.sim.Box", "center": [0.5, 0.1, 0.7], "size": [0.02, 0.3, 0.5]}
 JACO_GOAL = [0.6, 0.0, 0.7]
@@ -86,15 +89,25 @@ def runs(tmp_path_factory):
     return root
 
 
-def reach_table(root, out, *extra):
-    res = subprocess.run([sys.executable, str(ROOT / "analysis" / "reach_table.py"), str(root), "--out", str(out),
-                          *extra], capture_output=True, text=True, timeout=120)
+def script(capsys, name, *argv) -> SimpleNamespace:
+    """`python analysis/NAME.py ARGV` in-process: returncode (returned, or argparse's exit), stdout, stderr."""
+    capsys.readouterr()
+    try:
+        code = importlib.import_module(name).main([str(a) for a in argv])
+    except SystemExit as stop:
+        code = stop.code
+    out = capsys.readouterr()
+    return SimpleNamespace(returncode=code, stdout=out.out, stderr=out.err)
+
+
+def reach_table(capsys, root, out, *extra):
+    res = script(capsys, "reach_table", root, "--out", out, *extra)
     assert res.returncode == 0, res.stderr
     return res, pd.read_csv(out / "reach_table.csv")
 
 
-def test_reach_table_numbers(runs, tmp_path):
-    res, s = reach_table(runs, tmp_path)
+def test_reach_table_numbers(runs, tmp_path, capsys):
+    res, s = reach_table(capsys, runs, tmp_path)
     assert list(zip(s["experiment"], s["method"])) == [
         ("icub_two_hands", "cca, restarts=1"), ("icub_two_hands", "cca, restarts=4"), ("jaco_wall", "cca")]
     jaco = s[s["experiment"] == "jaco_wall"].iloc[0]
@@ -122,18 +135,16 @@ def test_reach_table_numbers(runs, tmp_path):
     assert "feasible and within 0.03 m" in md
 
 
-def test_reach_table_tolerance_override_and_no_verify(runs, tmp_path):
-    _, s = reach_table(runs, tmp_path, "--tol", "icub_two_hands=0.05", "jaco_wall=0.06")
+def test_reach_table_tolerance_override_and_no_verify(runs, tmp_path, capsys):
+    _, s = reach_table(capsys, runs, tmp_path, "--tol", "icub_two_hands=0.05", "jaco_wall=0.06")
     assert s.set_index("method").loc["cca, restarts=1", "within_tol"] == pytest.approx(1.0)
     assert s.set_index("method").loc["cca", "within_tol"] == pytest.approx(2 / 3)  # still feasible only
-    res = subprocess.run([sys.executable, str(ROOT / "analysis" / "reach_table.py"), str(runs), "--tol", "icub"],
-                         capture_output=True, text=True, timeout=60)
+    res = script(capsys, "reach_table", runs, "--tol", "icub")
     assert res.returncode == 2 and "EXPERIMENT=METRES" in res.stderr
 
 
-def test_reach_figs_are_written(runs, tmp_path):
-    res = subprocess.run([sys.executable, str(ROOT / "analysis" / "reach_figs.py"), str(runs), "--out", str(tmp_path)],
-                         capture_output=True, text=True, timeout=120)
+def test_reach_figs_are_written(runs, tmp_path, capsys):
+    res = script(capsys, "reach_figs", runs, "--out", tmp_path)
     assert res.returncode == 0, res.stderr
     for exp in ("jaco_wall", "icub_two_hands"):
         for fig in ("fig_4_2", "fig_4_3"):
@@ -141,7 +152,7 @@ def test_reach_figs_are_written(runs, tmp_path):
     assert not list(tmp_path.glob("*.tmp")) and not list(tmp_path.glob("tmp*"))
 
 
-def test_surrogate_table_numbers_and_curves(tmp_path):
+def test_surrogate_table_numbers_and_curves(tmp_path, capsys):
     """cca's median final φ (−0.3, −0.2 → −0.25) is the target; cca_gp reaches it at rollout 3 in one
     of two seeds; the bests' distances at T and the share feasible within 2 cm are the runs' own."""
     root = tmp_path / "runs"
@@ -153,8 +164,7 @@ def test_surrogate_table_numbers_and_curves(tmp_path):
               final_errors=[0.001], seed=1, best_so_far=[np.nan, -0.5, -0.24, -0.24])
     write_run(root, "gp_2", experiment="jaco_wall", method="cca_gp", fitness=-0.9, feasible=True,
               final_errors=[0.3], seed=2, best_so_far=[np.nan, -0.9, -0.9, -0.9])
-    res = subprocess.run([sys.executable, str(ROOT / "analysis" / "surrogate_table.py"), str(root), "--at", "2",
-                          "--out", str(tmp_path)], capture_output=True, text=True, timeout=120)
+    res = script(capsys, "surrogate_table", root, "--at", "2", "--out", tmp_path)
     assert res.returncode == 0, res.stderr
     s = pd.read_csv(tmp_path / "surrogate_table.csv").set_index("method")
     assert s["target_phi"].tolist() == pytest.approx([-0.25, -0.25, -0.25])  # cca, its perfect-screen bound, cca_gp
@@ -169,32 +179,32 @@ def test_surrogate_table_numbers_and_curves(tmp_path):
     assert (tmp_path / "surrogate_curves.png").stat().st_size > 10_000
 
 
-def test_surrogate_table_takes_a_given_target_where_the_reference_runs_are_elsewhere(tmp_path):
+def test_surrogate_table_takes_a_given_target_where_the_reference_runs_are_elsewhere(tmp_path, capsys):
     root = tmp_path / "runs"
     write_run(root, "gp_1", experiment="jaco_wall", method="cca_gp", fitness=-0.24, feasible=True,
               final_errors=[0.001], seed=1, best_so_far=[np.nan, -0.5, -0.24, -0.24])
     write_run(root, "gp_2", experiment="jaco_wall", method="cca_gp", fitness=-0.45, feasible=True,
               final_errors=[0.3], seed=2, best_so_far=[np.nan, -0.9, -0.9, -0.45])
-    script = [sys.executable, str(ROOT / "analysis" / "surrogate_table.py"), str(root), "--at", "2", "--out", str(tmp_path)]
-    res = subprocess.run(script + ["--target", "jaco_wall=-0.5"], capture_output=True, text=True, timeout=120)
+    args = [root, "--at", "2", "--out", tmp_path]
+    res = script(capsys, "surrogate_table", *args, "--target", "jaco_wall=-0.5")
     assert res.returncode == 0, res.stderr
     s = pd.read_csv(tmp_path / "surrogate_table.csv").set_index("method")
     assert s.loc["cca_gp", "target_phi"] == -0.5 and bool(s.loc["cca_gp", "target_given"])
     assert s.loc["cca_gp", "rollouts_to_target_median"] == pytest.approx(3) and s.loc["cca_gp", "reached"] == 1.0  # 2 and 4
     assert "### jaco_wall (target φ, given: -0.5000)" in res.stdout
     # without it there is no target (no cca runs here): no rollouts to it and no goal, blank, not 0 %
-    res = subprocess.run(script, capture_output=True, text=True, timeout=120)
+    res = script(capsys, "surrogate_table", *args)
     assert res.returncode == 0, res.stderr
     s = pd.read_csv(tmp_path / "surrogate_table.csv").set_index("method")
     assert np.isnan(s.loc["cca_gp", "target_phi"]) and np.isnan(s.loc["cca_gp", "goal_met"])
     assert "| cca_gp | 4 | 2 | -0.7000 | -0.3450 |  | 0% | 1 | 0.0% |  | yes |" in res.stdout
     assert "### jaco_wall (no target: no cca runs and no --target)" in res.stdout
-    bad = subprocess.run(script + ["--target", "jaco_wall"], capture_output=True, text=True, timeout=120)
+    bad = script(capsys, "surrogate_table", *args, "--target", "jaco_wall")
     assert bad.returncode == 2 and "--target 'jaco_wall': expected EXPERIMENT=PHI, PHI a number" in bad.stderr
     assert "Traceback" not in bad.stderr
 
 
-def test_surrogate_table_bounds_what_a_perfect_screen_could_give_the_reference(tmp_path):
+def test_surrogate_table_bounds_what_a_perfect_screen_could_give_the_reference(tmp_path, capsys):
     """cca's runs with their infeasible rollouts free: seed 1's feasible rollouts are 1, 3, 5, 6
     (bests −0.8, −0.5, −0.3, −0.3), so after 2 of them −0.5 and the target −0.25 is never reached;
     seed 2's are 2 and 6 (−0.6, −0.2): the target at its 2nd; seed 3 has one feasible rollout,
@@ -206,8 +216,7 @@ def test_surrogate_table_bounds_what_a_perfect_screen_could_give_the_reference(t
               best_so_far=[np.nan, -0.6, -0.6, -0.6, -0.6, -0.2], rollout_feasible=[0, 1, 0, 0, 0, 1])
     write_run(root, "cca_3", experiment="jaco_wall", fitness=-0.25, feasible=True, final_errors=[0.01], seed=3,
               best_so_far=[np.nan] * 5 + [-0.25], rollout_feasible=[0] * 5 + [1])
-    res = subprocess.run([sys.executable, str(ROOT / "analysis" / "surrogate_table.py"), str(root), "--at", "2",
-                          "--out", str(tmp_path)], capture_output=True, text=True, timeout=120)
+    res = script(capsys, "surrogate_table", root, "--at", "2", "--out", tmp_path)
     assert res.returncode == 0, res.stderr
     s = pd.read_csv(tmp_path / "surrogate_table.csv").set_index("method")
     bound = s.loc["cca, perfect screen"]
@@ -226,7 +235,7 @@ def test_surrogate_table_bounds_what_a_perfect_screen_could_give_the_reference(t
     assert "| cca, perfect screen | 4 | 3 | ≥ -0.2500 | -0.2500 | 2 (67%) | 0% | 1 | 0.0% | 67% | yes |" in res.stdout
 
 
-def test_surrogate_table_counts_the_runs_that_meet_both_halves_of_the_goal(tmp_path):
+def test_surrogate_table_counts_the_runs_that_meet_both_halves_of_the_goal(tmp_path, capsys):
     """Target −0.25 after at = 4 rollouts. Seed 1: first feasible at 3, then 1 of 3 infeasible, 2 of
     its first 4 infeasible (the goal's φ, not its share); seed 2: feasible from 1, none of its first
     4 infeasible and −0.2 by then (the goal met), then 1 of 5 infeasible; seed 3: never feasible."""
@@ -237,9 +246,8 @@ def test_surrogate_table_counts_the_runs_that_meet_both_halves_of_the_goal(tmp_p
               seed=2, best_so_far=[-0.3, -0.3, -0.2, -0.2, -0.2, -0.1], rollout_feasible=[1, 1, 1, 1, 0, 1])
     write_run(root, "s_3", experiment="jaco_wall", method="scbo_gp", fitness=-0.9, feasible=False, final_errors=[0.3],
               seed=3, best_so_far=[np.nan] * 6, rollout_feasible=[0] * 6)
-    script = [sys.executable, str(ROOT / "analysis" / "surrogate_table.py"), str(root), "--at", "4",
-              "--target", "jaco_wall=-0.25", "--out", str(tmp_path)]
-    res = subprocess.run(script, capture_output=True, text=True, timeout=120)
+    args = [root, "--at", "4", "--target", "jaco_wall=-0.25", "--out", tmp_path]
+    res = script(capsys, "surrogate_table", *args)
     assert res.returncode == 0, res.stderr
     r = pd.read_csv(tmp_path / "surrogate_table.csv").set_index("method").loc["scbo_gp"]
     assert r["first_feasible_median"] == pytest.approx(2) and r["runs_never_feasible"] == 1  # of 3 and 1
@@ -247,9 +255,9 @@ def test_surrogate_table_counts_the_runs_that_meet_both_halves_of_the_goal(tmp_p
     assert r["goal_met"] == pytest.approx(1 / 3) and r["max_infeasible"] == pytest.approx(0.1)
     assert "| 2, never in 1 | 26.7% | 33% |" in res.stdout
     assert "≤ 10% of those rollouts infeasible" in res.stdout
-    looser = subprocess.run(script + ["--max-infeasible", "0.5"], capture_output=True, text=True, timeout=120)
+    looser = script(capsys, "surrogate_table", *args, "--max-infeasible", "0.5")
     assert looser.returncode == 0, looser.stderr
     assert pd.read_csv(tmp_path / "surrogate_table.csv")["goal_met"].iloc[0] == pytest.approx(2 / 3)  # seed 1: 2 of 4
-    bad = subprocess.run(script + ["--max-infeasible", "2"], capture_output=True, text=True, timeout=120)
+    bad = script(capsys, "surrogate_table", *args, "--max-infeasible", "2")
     assert bad.returncode == 2 and "--max-infeasible 2.0: expected a share in [0, 1]" in bad.stderr
     assert "Traceback" not in bad.stderr

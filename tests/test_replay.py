@@ -6,29 +6,31 @@ import sys
 import numpy as np
 import pytest
 
+from tests.conftest import run_wbopt
 from wbopt.errors import ConfigError
 
 
-def tiny_run(tmp_path, experiment: str, *extra) -> "Path":  # noqa: F821
-    folder = tmp_path / experiment
-    out = subprocess.run([sys.executable, "-m", "wbopt.run.app", f"experiment={experiment}", "budget=3",
-                          "sim.duration=2.0", f"hydra.run.dir={folder}", *extra],
-                         capture_output=True, text=True, timeout=600)
-    assert out.returncode == 0, out.stderr[-2000:]
+def app_run(monkeypatch, capsys, folder, args) -> "Path":  # noqa: F821
+    """`wbopt ARGS hydra.run.dir=FOLDER` in-process; the run folder."""
+    code, _, err = run_wbopt(monkeypatch, capsys, folder.parent, *args, f"hydra.run.dir={folder}")
+    assert code == 0, err[-2000:]
     return folder
 
 
 @pytest.mark.parametrize("experiment", ["jaco_wall", "icub_one_hand", "icub_standup_handtuned"])
-def test_the_video_shows_the_robot_moving(tmp_path, experiment):
+def test_the_video_shows_the_robot_moving(tmp_path, monkeypatch, capsys, experiment):
+    """replay_run renders the run's best itself (the run's own video is switched off)."""
     import imageio.v2 as imageio
 
     from wbopt.run.replay import replay_run
 
     seconds, fps = (4.0, 5) if experiment == "icub_standup_handtuned" else (2.0, 10)
     if experiment == "icub_standup_handtuned":  # the floating iCub rising from its seat, MuJoCo's rollout
-        folder = tiny_run_args(tmp_path / experiment, [f"experiment={experiment}", f"standup.duration={seconds}"])
+        args = [f"experiment={experiment}", f"standup.duration={seconds}"]
     else:
-        folder = tiny_run(tmp_path, experiment)
+        args = [f"experiment={experiment}", "budget=3", f"sim.duration={seconds}"]
+    folder = app_run(monkeypatch, capsys, tmp_path / experiment, [*args, "video=false"])
+    assert not (folder / "best.mp4").exists()
     info = replay_run(folder, fps=fps, width=160, height=120, frames=4)
     assert info["frames"] == 21 and info["seconds"] == pytest.approx(seconds, abs=0.011)  # t = 0, 1/fps, …, T
     reader = imageio.get_reader(folder / "best.mp4", format="FFMPEG")
@@ -45,16 +47,13 @@ def test_the_video_shows_the_robot_moving(tmp_path, experiment):
     assert strip.shape == (120, 4 * 160 + 3 * 4, 3)
 
 
-def test_replay_refuses_an_analytic_run_in_one_line(tmp_path):
+def test_replay_refuses_an_analytic_run_in_one_line(tmp_path, monkeypatch, capsys):
     from wbopt.run.replay import main
 
-    folder = tmp_path / "g06"
-    out = subprocess.run([sys.executable, "-m", "wbopt.run.app", "experiment=g06", "budget=2",
-                          f"hydra.run.dir={folder}"], capture_output=True, text=True, timeout=300)
-    assert out.returncode == 0, out.stderr[-2000:]
-    res = subprocess.run([sys.executable, "-m", "wbopt.run.replay", str(tmp_path)], capture_output=True,
-                         text=True, timeout=300)
-    assert res.returncode == 2 and res.stderr.strip().splitlines() == [  # skipped, and nothing else to replay
+    folder = app_run(monkeypatch, capsys, tmp_path / "g06", ["experiment=g06", "budget=2"])
+    code = main([str(tmp_path)])
+    err = capsys.readouterr().err
+    assert code == 2 and err.strip().splitlines() == [  # skipped, and nothing else to replay
         f"replay: {folder}/config.yaml: experiment_name='g06': an analytic problem has no motion to replay"]
     assert main([str(tmp_path / "nothing")]) == 2
 
@@ -68,13 +67,15 @@ def test_render_settings_are_checked():
         filmstrip(Replay(np.zeros((3, 8, 8, 3), np.uint8), np.arange(3.0)), 0)
 
 
-def test_a_run_ends_with_its_video_unless_switched_off_and_a_machine_without_gl_only_warns(tmp_path):
+def test_a_run_ends_with_its_video_unless_switched_off_and_a_machine_without_gl_only_warns(tmp_path, monkeypatch,
+                                                                                           capsys):
+    """On and off in-process; the machine without GL is a process whose MUJOCO_GL names no usable backend."""
     import json
     import os
 
     base = ["experiment=jaco_wall", "budget=2", "sim.duration=0.3"]
-    on = tiny_run_args(tmp_path / "on", base)
-    off = tiny_run_args(tmp_path / "off", [*base, "video=false"])
+    on = app_run(monkeypatch, capsys, tmp_path / "on", base)
+    off = app_run(monkeypatch, capsys, tmp_path / "off", [*base, "video=false"])
     assert (on / "best.mp4").stat().st_size > 0 and (on / "best_filmstrip.png").is_file()
     assert not (off / "best.mp4").exists() and not (off / "best_filmstrip.png").exists()
     digests = {json.loads((d / "status.json").read_text())["config_digest"] for d in (on, off)}

@@ -10,16 +10,23 @@ import sys
 
 import pytest
 
+from wbopt.report import main as report
+
 
 @pytest.fixture(scope="module")
 def sweep(tmp_path_factory):
+    """Four short runs with their videos and the report, in-process (their output is pytest's to show)."""
+    from wbopt.run.app import main as app
+
     root = tmp_path_factory.mktemp("sweep")
-    out = subprocess.run([sys.executable, "-m", "wbopt.run.app", "-m", "experiment=jaco_wall", "optimizer=cca,cmaes",
-                          "seed=1,2", "budget=4", "sim.duration=1.0", f"hydra.sweep.dir={root}"],
-                         capture_output=True, text=True, timeout=900)
-    assert out.returncode == 0, out.stderr[-2000:]
-    res = subprocess.run([sys.executable, "-m", "wbopt.report", str(root)], capture_output=True, text=True, timeout=300)
-    assert res.returncode == 0, res.stderr[-2000:]
+    with pytest.MonkeyPatch.context() as mp:
+        mp.chdir(root)
+        mp.setattr(sys, "argv", ["wbopt", "-m", "experiment=jaco_wall", "optimizer=cca,cmaes", "seed=1,2", "budget=2",
+                                 "sim.duration=0.5", f"hydra.sweep.dir={root}"])
+        with pytest.raises(SystemExit) as stop:
+            app()
+    assert stop.value.code == 0
+    assert report([str(root)]) == 0
     return root
 
 
@@ -35,10 +42,9 @@ def test_the_page_holds_every_table_figure_video_and_run(sweep):
         assert (sweep / name).stat().st_size > 0
 
 
-def test_a_folder_without_runs_is_one_line(tmp_path):
-    res = subprocess.run([sys.executable, "-m", "wbopt.report", str(tmp_path)], capture_output=True, text=True,
-                         timeout=120)
-    assert res.returncode == 2 and res.stderr.strip() == f"report: error: no finished runs below {tmp_path}"
+def test_a_folder_without_runs_is_one_line(tmp_path, capsys):
+    assert report([str(tmp_path)]) == 2
+    assert capsys.readouterr().err.strip() == f"report: error: no finished runs below {tmp_path}"
 
 
 def chromium():

@@ -133,23 +133,25 @@ def test_bad_standup_settings_are_config_errors():
     assert str(err.value) == "standup.seated_deg.nope=3: robot 'icub_floating' has no such joint"
 
 
-def test_verify_re_simulates_the_stand_up_and_names_what_it_violates(tmp_path):
+def test_verify_re_simulates_the_stand_up_and_names_what_it_violates(tmp_path, monkeypatch, capsys):
+    """The app and verify in-process; the run's video is switched off (its best.json and tables are the same)."""
     import json
-    import subprocess
-    import sys
+
+    from tests.conftest import run_wbopt
+    from wbopt.run.verify import main as verify
 
     run = tmp_path / "run"
-    out = subprocess.run([sys.executable, "-m", "wbopt.run.app", "experiment=icub_standup_handtuned", "sim.duration=6.0",
-                          f"hydra.run.dir={run}"], capture_output=True, text=True, timeout=300)
-    assert out.returncode == 0, out.stderr[-2000:]
+    code, _, err = run_wbopt(monkeypatch, capsys, tmp_path, "experiment=icub_standup_handtuned", "sim.duration=6.0",
+                             "video=false", f"hydra.run.dir={run}")
+    assert code == 0, err[-2000:]
     best = json.loads((run / "best.json").read_text())
     assert [s for _, s in best["states"]] == ["seated", "lean", "feet", "rise"] and best["t_switch_s"] == pytest.approx(4.79)
     assert (run / "standup.png").exists()
-    res = subprocess.run([sys.executable, "-m", "wbopt.run.verify", str(tmp_path)], capture_output=True, text=True,
-                         timeout=300)
-    assert res.returncode == 0, res.stdout + res.stderr
-    assert "| icub_standup_handtuned | momentum | handtuned | 1 | 95 | 1 |" in res.stdout  # not_standing at 6 s
-    assert "0 disagree with their best.json" in res.stdout
+    code = verify([str(tmp_path)])
+    out = capsys.readouterr()
+    assert code == 0, out.out + out.err
+    assert "| icub_standup_handtuned | momentum | handtuned | 1 | 95 | 1 |" in out.out  # not_standing at 6 s
+    assert "0 disagree with their best.json" in out.out
 
 
 def test_zmp_of_two_known_wrenches():
