@@ -1,5 +1,7 @@
 """Optimizers on problems with known optima; CCA's incumbent is never infeasible."""
 
+from pathlib import Path
+
 import numpy as np
 import pytest
 
@@ -28,11 +30,11 @@ def run(opt, fun=sphere_with_halfspace, check=None):
 
 
 def make(name, x0, seed=3, budget=None, n=N, **kw):
-    cls = REGISTRY[name].cls
+    entry = REGISTRY[name]
     budget = HALFSPACE[name][1] if budget is None else budget
-    if cls is CMAESDeathPenalty:
+    if entry.cls is CMAESDeathPenalty:
         kw.setdefault("death_cost", 1e6)
-    return cls(n, x0, 0.1, (np.full(n, -5.0), np.full(n, 5.0)), seed, budget, **kw)
+    return entry.make(n, x0, 0.1, (np.full(n, -5.0), np.full(n, 5.0)), seed, budget, **kw)
 
 
 @pytest.mark.parametrize("name", REGISTRY.methods())
@@ -302,3 +304,17 @@ def test_the_registry_names_each_methods_family_and_origin_and_imports_none_unti
     assert {e.family for e in REGISTRY.values()} == {"evolution strategy", "local", "Bayesian", "hybrid", "baseline"}
     for name, entry in REGISTRY.items():  # every dotted name resolves to the class the package exports
         assert entry.cls.__name__ == entry.target.rpartition(".")[2], name
+
+
+def test_a_named_variant_is_its_class_with_the_defaults_its_yaml_sets():
+    from omegaconf import OmegaConf
+
+    variants = {n: e for n, e in REGISTRY.items() if e.defaults}
+    assert set(variants) == {"cca_al_sqp"}
+    for name, entry in variants.items():
+        node = OmegaConf.load(Path(__file__).resolve().parents[1] / "conf" / "optimizer" / f"{name}.yaml")
+        assert node.make._target_ == f"wbopt.optim.{entry.cls.__name__}"
+        assert all(node.make[k] == v for k, v in entry.defaults), name
+    opt = REGISTRY["cca_al_sqp"].make(3, np.zeros(3), 0.1, (-np.ones(3), np.ones(3)), 1, 100)
+    assert opt.polish_below == 1e-3 and REGISTRY["cca_al"].make(3, np.zeros(3), 0.1, (-np.ones(3), np.ones(3)), 1,
+                                                                 100).polish_below is None

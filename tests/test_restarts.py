@@ -44,7 +44,7 @@ def test_budgets_sum_to_the_run_budget(budget, k, schedule, expected):
 
 @pytest.mark.parametrize("name", ["cca", "cmaes", "oneplusone"])
 def test_each_restart_runs_its_budget_from_its_own_start(name):
-    make = partial(REGISTRY[name].cls, sigma0=0.1)
+    make = partial(REGISTRY[name].make, sigma0=0.1)
     opt = Restarts(N, np.full(N, -3.0), (LO, HI), 5, 400, make, restarts=4)
     asked = drive(opt)
     counts = np.bincount([r for r, X in asked for _ in X])

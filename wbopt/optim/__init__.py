@@ -16,7 +16,7 @@ from wbopt.optim.registry import OptimizerEntry, OptimizerRegistry
 # public name → module that defines it (imported on first access, PEP 562)
 _LAZY = {
     "BOCMA": "bocma", "BootstrapCCA": "bootstrap_cca", "ConstrainedBO": "cbo", "OnePlusOneCCA": "cca",
-    "CCAThenAL": "cca_al", "CCAThenALThenSQP": "cca_al_sqp", "SurrogateScreenedCCA": "cca_gp",
+    "CCAThenAL": "cca_al", "SurrogateScreenedCCA": "cca_gp",
     "CMAESDeathPenalty": "cmaes_death", "CMAESAdaptivePenalty": "cmaes_penalty",
     "CMAESVanillaPenalty": "cmaes_penalty", "COBYQABaseline": "cobyqa", "OnePlusOneCMA": "oneplusone",
     "OptunaGP": "optuna_gp", "PycmaAugmentedLagrangian": "pycma_al", "PycmaALIPOP": "pycma_al_ipop",
@@ -52,7 +52,7 @@ for _name, _cls, _family, _origin, _kw in [
     ("cobyqa", "COBYQABaseline", "local", "library", {"deterministic": True}),
     ("cca_al", "CCAThenAL", "hybrid", "wbopt", {}),
     ("pycma_al_ipop", "PycmaALIPOP", "evolution strategy", "wbopt", {}),
-    ("cca_al_sqp", "CCAThenALThenSQP", "hybrid", "wbopt", {}),
+    ("cca_al_sqp", "CCAThenAL", "hybrid", "wbopt", {"defaults": {"polish_below": 1e-3}}),  # SLSQP polish on
     # model-based: GPs updated every evaluation (seconds per ask at a few hundred points)
     ("cbo", "ConstrainedBO", "Bayesian", "thesis", {"model_based": True}),
     ("bocma", "BOCMA", "Bayesian", "thesis", {"model_based": True}),

@@ -50,7 +50,7 @@ def minimize(fun, x0, *, method: str = "cca", sigma0: float = 0.1, budget: int =
 
     entry = REGISTRY.method(method)
     x0 = np.asarray(x0, dtype=float).reshape(-1)
-    opt = entry.cls(x0.size, x0, sigma0, bounds, seed, budget, **options)
+    opt = entry.make(x0.size, x0, sigma0, bounds, seed, budget, **options)
     rows, seen = [], []  # seen: (x, g, h) of every evaluation, to return the best one's g and h
     try:
         _loop(fun if constraints is None else _lazy(fun, constraints, opt, eps_eq), opt, eps_eq, rows, seen,

@@ -28,6 +28,11 @@ class OptimizerEntry:
     baseline: bool = False           # evaluates a given point; not a search method
     deterministic: bool = False      # no random draws: the seed changes nothing
     model_based: bool = False        # fits GP models every few evaluations: seconds, not µs, per ask
+    defaults: tuple = ()             # (argument, value) pairs: a named variant of its class (its YAML sets the same)
+
+    def make(self, *args, **options):
+        """The method's optimizer: its class with the variant's defaults, then `options` on top."""
+        return self.cls(*args, **{**dict(self.defaults), **options})
 
     @property
     def cls(self) -> type:
@@ -44,6 +49,8 @@ class OptimizerRegistry(dict):
             raise ConfigError("optimizer.name", name, f"already registered to {self[name].target}")
         if kw.get("family", FAMILIES[0]) not in FAMILIES or kw.get("origin", "wbopt") not in ORIGINS:
             raise ConfigError("optimizer.name", name, f"family must be one of {FAMILIES}, origin one of {ORIGINS}")
+        if isinstance(kw.get("defaults"), dict):
+            kw["defaults"] = tuple(sorted(kw["defaults"].items()))
         self[name] = OptimizerEntry(name, target, **kw)
         return self[name]
 
