@@ -177,7 +177,10 @@ def test_overrides_and_sweeps_are_bounded():
         "x=…: an override of 200002 characters (at most 100000)"
     assert check("-m", "experiment=g06", "seed=range(1,1000000000)") == \
         "the sweep: 999999999 jobs (at most 10000 per command)"
-    assert check("-m", "experiment=g06", "seed=range(1,101)", "budget=1,2") is None
+    assert check("-m", "experiment=g06", "seed=range(1,5001)", "budget=1,2,3") == \
+        "the sweep: 15000 jobs (at most 10000 per command)"  # the product of the swept values
+    # every job of a sweep within the bound is checked (each costs a check: a small sweep)
+    assert check("-m", "experiment=g06", "seed=range(1,6)", "budget=1,2") is None
 
 
 def test_a_run_folders_config_is_bounded_before_it_is_loaded(tmp_path):
@@ -324,9 +327,9 @@ def test_a_joblib_sweep_with_rollout_workers_runs_and_ends_without_a_traceback(t
                          cwd=tmp_path, capture_output=True, text=True, timeout=300, env=env)
     assert out.returncode == 0, out.stderr[-3000:]
     assert "Traceback" not in out.stderr and "Warning" not in out.stderr, out.stderr[-3000:]
-    alone = subprocess.run([sys.executable, "-m", "wbopt.run.app", *common, "seed=1", "hydra.run.dir=alone"],
-                           cwd=tmp_path, capture_output=True, text=True, timeout=300, env=env)
-    assert alone.returncode == 0, alone.stderr[-3000:]
+    from tests.conftest import compose_config
+
+    assert run_job(compose_config([*common, "seed=1"]), tmp_path / "alone") == "done"  # the same job, alone
     timing = ["wall_time_s", "optimizer_time_s"]
     swept = pd.read_csv(next((tmp_path / "swept").glob("g06/cmaes-seed1*/evaluations.csv"))).drop(columns=timing)
     pd.testing.assert_frame_equal(swept, pd.read_csv(tmp_path / "alone" / "evaluations.csv").drop(columns=timing))

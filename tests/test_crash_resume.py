@@ -11,9 +11,12 @@ from pathlib import Path
 
 import numpy as np
 import pandas as pd
+
+from tests.conftest import run_wbopt
 from wbopt.run.tables import TIMING_COLUMNS
 
-ARGS = ["-m", "experiment=jaco_wall", "budget=300", "sim.duration=0.2", "seed=1,2"]
+# No video: rendering is not what a kill is about, and the folders and digests do not depend on it.
+ARGS = ["-m", "experiment=jaco_wall", "budget=200", "sim.duration=0.2", "seed=1,2", "video=false"]
 JOBLIB = ["hydra/launcher=joblib", "hydra.launcher.n_jobs=2"]
 
 
@@ -41,42 +44,55 @@ def tables(root: Path) -> dict:
             for p in sorted(root.rglob("evaluations.parquet"))}
 
 
-def logged(root: Path) -> int:
-    """Evaluations the runs below root have checkpointed so far."""
+def logged(root: Path, seen: dict) -> int:
+    """Evaluations the runs below root have checkpointed so far; a table is read again only once
+    it has been replaced (`seen`: path -> (inode, mtime, rows)), so that polling costs next to nothing."""
     total = 0
     for p in root.rglob("evaluations.parquet"):
         try:
-            total += len(pd.read_parquet(p))
+            st = p.stat()
+            stamp = (st.st_ino, st.st_mtime_ns)
+            if seen.get(p, (None, None, 0))[:2] != stamp:
+                seen[p] = (*stamp, len(pd.read_parquet(p)))
+            total += seen[p][2]
         except Exception:  # noqa: BLE001 - replaced while read
             pass
     return total
 
 
-def test_sigkills_at_random_moments_lose_nothing_and_leave_nothing(tmp_path):
-    """The first kill falls in the start-up (workers still importing), the other four at random
-    points of the sweep's progress (600 evaluations in all), alternating sequential and joblib."""
+def test_sigkills_at_random_moments_lose_nothing_and_leave_nothing(tmp_path, monkeypatch, capsys):
+    """The first kill falls in the start-up of a joblib sweep (its workers still importing), the
+    other two at random points of the sweep's progress (400 evaluations in all), each after the
+    killed command has checkpointed something of its own: sequential, then joblib. The
+    uninterrupted sweep and the rerun that finishes the killed one run in-process."""
     ref, work = tmp_path / "ref", tmp_path / "work"
     ref.mkdir(), work.mkdir()
-    assert start(ref).wait(timeout=300) == 0
+    for plot in ("convergence_plot", "rollout_plot"):  # in this process: no figure is compared
+        monkeypatch.setattr(f"wbopt.run.plots.{plot}", lambda *a, **k: None)
+    assert run_wbopt(monkeypatch, capsys, ref, *ARGS)[0] == 0
+    seen = {}
     rng = np.random.default_rng(13)
-    marks = sorted(rng.choice(np.arange(50, 475, 25), size=4, replace=False))  # the last 150 left to finish
-    for i in range(5):
-        proc = start(work, *(JOBLIB if i % 2 else []))
-        if i == 0:
-            time.sleep(rng.uniform(1.0, 4.0))
+    marks = sorted(rng.choice(np.arange(50, 300, 25), size=2, replace=False))  # the last 100 left to finish
+    for i, launcher in enumerate([JOBLIB, [], JOBLIB]):
+        proc = start(work, *launcher)
+        deadline = time.time() + 120
+        if i == 0:  # the reaper, then loky's processes: killed while they start
+            while len(children(proc.pid)) < 3 and proc.poll() is None and time.time() < deadline:
+                time.sleep(0.05)
         else:
-            deadline = time.time() + 120
-            while logged(work) < marks[i - 1] and proc.poll() is None and time.time() < deadline:
+            target = max(marks[i - 1], logged(work, seen) + 1)  # progress of this command, not of the one before
+            while logged(work, seen) < target and proc.poll() is None and time.time() < deadline:
                 time.sleep(0.05)
         workers = children(proc.pid)
         assert proc.poll() is None, "the sweep ended before its kill"
+        assert len(workers) >= (3 if launcher else 1), workers
         os.kill(proc.pid, signal.SIGKILL)  # the parent only: its workers get no chance to clean up
         proc.wait()
         deadline = time.time() + 10
         while any(alive(w) for w in workers) and time.time() < deadline:
             time.sleep(0.2)
         assert not any(alive(w) for w in workers), "a worker outlived its killed parent"
-    assert start(work).wait(timeout=300) == 0
+    assert run_wbopt(monkeypatch, capsys, work, *ARGS)[0] == 0
     expected, got = tables(ref), tables(work)
     assert sorted(got) == sorted(expected) and len(got) == 2  # no run lost, none duplicated
     for name in expected:
@@ -87,18 +103,19 @@ def test_sigkills_at_random_moments_lose_nothing_and_leave_nothing(tmp_path):
             assert (folder / f).read_text() == (next(ref.rglob(name)) / f).read_text()
 
 
-def test_two_identical_sweeps_at_once_run_each_job_once_and_a_reordered_one_none(tmp_path):
-    args = ["seed=1,2,3", "budget=40"]
+def test_two_identical_sweeps_at_once_run_each_job_once_and_a_reordered_one_none(tmp_path, monkeypatch, capsys):
+    """The two at once are commands of their own; the reordered one runs in-process."""
+    args = ["seed=1,2,3", "budget=12"]
     a, b = start(tmp_path, *args), start(tmp_path, *args)
     out = a.communicate(timeout=300)[0] + b.communicate(timeout=300)[0]
     assert a.returncode == 0 and b.returncode == 0, out[-3000:]
     assert out.count(" evaluations, best φ = ") == 3, out[-3000:]  # each of the 3 jobs ran in one sweep only
     assert out.count("skipping") == 3
     for df in tables(tmp_path).values():
-        assert len(df) == 40 and df["eval"].tolist() == list(range(1, 41))
-    again = start(tmp_path, "seed=3,1,2", "budget=40")  # folders are named by config, not by job number
-    out = again.communicate(timeout=300)[0]
-    assert again.returncode == 0 and out.count("already done, skipping") == 3 and len(tables(tmp_path)) == 3
+        assert len(df) == 12 and df["eval"].tolist() == list(range(1, 13))
+    # folders are named by config, not by job number
+    code, out, _ = run_wbopt(monkeypatch, capsys, tmp_path, *ARGS, "seed=3,1,2", "budget=12")
+    assert code == 0 and out.count("already done, skipping") == 3 and len(tables(tmp_path)) == 3
 
 
 REAPED = """

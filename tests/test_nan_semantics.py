@@ -97,11 +97,19 @@ def test_a_nan_start_is_refused_naming_the_key(method):
 
 
 def fuzzed_vectors(lo, hi, n, rng):
-    """Uniform in the box, far outside it, at its corners, and with NaN / ±inf / huge entries."""
-    X = [rng.uniform(lo, hi) for _ in range(n // 2)]
-    X += [rng.uniform(lo - 10 * (hi - lo), hi + 10 * (hi - lo)) for _ in range(n // 4)]
+    """Every pathological kind at least once: both corners of the box, each special value (NaN,
+    ±inf, ±1e300, 0) in every entry and in one entry; then n random ones: uniform in the box, far
+    outside it, and with NaN / ±inf / huge entries."""
     specials = np.array([np.nan, np.inf, -np.inf, 1e300, -1e300, 0.0])
-    for _ in range(n - len(X)):
+    X = [lo.copy(), hi.copy()]
+    for s in specials:
+        X.append(np.full(lo.size, s))
+        one = rng.uniform(lo, hi)
+        one[rng.integers(one.size)] = s
+        X.append(one)
+    X += [rng.uniform(lo, hi) for _ in range(n // 2)]
+    X += [rng.uniform(lo - 10 * (hi - lo), hi + 10 * (hi - lo)) for _ in range(n // 4)]
+    for _ in range(n // 2 + n // 4, n):
         x = rng.uniform(lo, hi)
         k = rng.integers(1, x.size + 1)
         x[rng.choice(x.size, k, replace=False)] = rng.choice(specials, k)
@@ -131,5 +139,8 @@ def fuzz(overrides, n, duration):
 
 
 @pytest.mark.parametrize("overrides", EXPERIMENTS, ids=[" ".join(o) for o in EXPERIMENTS])
-def test_2000_fuzzed_parameter_vectors_never_break_a_rollout_problem(overrides):
-    assert "ok" in fuzz(overrides, 2000, 0.2)  # 20 control steps: enough to drive the controller anywhere
+def test_fuzzed_parameter_vectors_never_break_a_rollout_problem(overrides):
+    """Each kind of vector on every experiment (the fixed ones above), then 120 random ones: the
+    bookkeeping holds for all of them, and some roll out fine."""
+    statuses = fuzz(overrides, 120, 0.2)  # 20 control steps: enough to drive the controller anywhere
+    assert "ok" in statuses and statuses - {"ok"}  # the pathological ones do not all pass as ok

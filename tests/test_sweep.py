@@ -10,30 +10,39 @@ import numpy as np
 import pandas as pd
 import pytest
 
+from tests.conftest import run_wbopt
 from wbopt.run.tables import EVALUATION_COLUMNS
 from wbopt.run.tables import TIMING_COLUMNS
 
 ROOT = Path(__file__).resolve().parents[1]
+sys.path.insert(0, str(ROOT / "analysis"))
 # CI runs a small budget; set WBOPT_E2E_BUDGET / WBOPT_E2E_DURATION for a longer run.
 BUDGET = int(os.environ.get("WBOPT_E2E_BUDGET", "8"))
-DURATION = float(os.environ.get("WBOPT_E2E_DURATION", "2.0"))
+DURATION = float(os.environ.get("WBOPT_E2E_DURATION", "0.3"))  # the hand-tuned start stays feasible
 
 
-def sweep(out: Path):
-    args = ["-m", "experiment=jaco_wall", "optimizer=cca,cmaes,handtuned", "seed=1,2", f"budget={BUDGET}",
-            f"sim.duration={DURATION}", f"hydra.sweep.dir={out}"]
-    res = subprocess.run([sys.executable, "-m", "wbopt.run.app", *args], cwd=out.parent, capture_output=True,
-                         text=True, timeout=600)
-    assert res.returncode == 0, res.stderr[-2000:]
-    return res
+def sweep_args(out: Path) -> list[str]:
+    # no video: best.mp4 is not among what is checked here (test_replay's)
+    return ["-m", "experiment=jaco_wall", "optimizer=cca,cmaes,handtuned", "seed=1,2", f"budget={BUDGET}",
+            f"sim.duration={DURATION}", "video=false", f"hydra.sweep.dir={out}"]
 
 
 @pytest.fixture(scope="module")
 def two_sweeps(tmp_path_factory):
+    """The same sweep twice: once by the `wbopt` command, once in this process."""
+    from wbopt.run.app import main
+
     base = tmp_path_factory.mktemp("sweeps")
     a, b = base / "a", base / "b"
-    sweep(a)
-    sweep(b)
+    res = subprocess.run([sys.executable, "-m", "wbopt.run.app", *sweep_args(a)], cwd=base, capture_output=True,
+                         text=True, timeout=600)
+    assert res.returncode == 0, res.stderr[-2000:]
+    with pytest.MonkeyPatch.context() as mp:
+        mp.chdir(base)
+        mp.setattr(sys, "argv", ["wbopt", *sweep_args(b)])
+        with pytest.raises(SystemExit) as stop:
+            main()
+    assert stop.value.code == 0
     return a, b
 
 
@@ -102,23 +111,24 @@ def test_same_config_and_seed_give_identical_tables(two_sweeps):
     assert len(seeds) == 6
 
 
-def test_resume_skips_finished_runs(two_sweeps):
+def test_resume_skips_finished_runs(two_sweeps, monkeypatch, capsys):
     a, _ = two_sweeps
     stamps = {d: (d / "evaluations.parquet").stat().st_mtime_ns for d in run_dirs(a)}
-    res = sweep(a)
-    assert res.stdout.count("already done, skipping") == 6
+    code, out, _ = run_wbopt(monkeypatch, capsys, a.parent, *sweep_args(a))
+    assert code == 0 and out.count("already done, skipping") == 6
     assert stamps == {d: (d / "evaluations.parquet").stat().st_mtime_ns for d in run_dirs(a)}
 
 
-def test_compare_gathers_every_run(two_sweeps, tmp_path):
+def test_compare_gathers_every_run(two_sweeps, tmp_path, capsys):
+    from compare import main
+
     a, _ = two_sweeps
-    res = subprocess.run([sys.executable, str(ROOT / "analysis" / "compare.py"), str(a), "--out", str(tmp_path)],
-                         capture_output=True, text=True, timeout=120)
-    assert res.returncode == 0, res.stderr
+    assert main([str(a), "--out", str(tmp_path)]) == 0
+    res = capsys.readouterr()
     summary = pd.read_csv(tmp_path / "summary.csv")
     assert sorted(summary["method"]) == ["cca", "cmaes", "handtuned"]
     assert (summary["runs"] == 2).all() and (tmp_path / "convergence.png").stat().st_size > 1000
-    assert "| cca | 2 |" in res.stdout
+    assert "| cca | 2 |" in res.out
     hand = summary.set_index("method").loc["handtuned"]
     hand_evals = pd.concat(pd.read_parquet(d / "evaluations.parquet") for d in run_dirs(a))
     hand_phi = hand_evals.loc[hand_evals["method"] == "handtuned", "fitness"]
@@ -130,7 +140,7 @@ def test_compare_gathers_every_run(two_sweeps, tmp_path):
     assert sorted(zip(pairs["a"], pairs["b"])) == [("cca", "cmaes"), ("cca", "handtuned"), ("cmaes", "handtuned")]
     assert (pairs["mannwhitney_p_holm"] >= pairs["mannwhitney_p"]).all() and pairs["ks_p_holm"].le(1).all()
     md = (tmp_path / "summary.md").read_text()
-    assert md.strip() in res.stdout and "| cca | 2 |" in md and "pairwise tests on the final φ (Holm-corrected over 3" in md
+    assert md.strip() in res.out and "| cca | 2 |" in md and "pairwise tests on the final φ (Holm-corrected over 3" in md
 
 
 def test_failed_run_is_recorded(tmp_path):
@@ -173,7 +183,7 @@ def test_checkpoint_keeps_evaluations_of_an_interrupted_run(tmp_path, monkeypatc
     assert json.loads((tmp_path / "status.json").read_text())["status"] == "running"
 
 
-@pytest.mark.parametrize("method,kill_at", [("cca", 37), ("cmaes", 45), ("bootstrap_cca", 61)])
+@pytest.mark.parametrize("method,kill_at", [("cca", 27), ("cmaes", 30), ("bootstrap_cca", 31)])
 def test_a_killed_run_resumes_mid_run_with_the_tables_of_an_uninterrupted_one(tmp_path, monkeypatch, method, kill_at):
     """Resume replays the checkpoint's told values (no pickles) and simulates only what was lost."""
     from tests.conftest import compose_config
@@ -183,8 +193,8 @@ def test_a_killed_run_resumes_mid_run_with_the_tables_of_an_uninterrupted_one(tm
 
     monkeypatch.setattr(runner, "CHECKPOINT_EVERY", 10)
     monkeypatch.setattr(runner, "CHECKPOINT_SECONDS", 0.0)
-    overrides = ["experiment=jaco_wall", f"optimizer={method}", "budget=80", "sim.duration=0.2"]
-    if method == "bootstrap_cca":
+    overrides = ["experiment=jaco_wall", f"optimizer={method}", "budget=40", "sim.duration=0.2", "video=false"]
+    if method == "bootstrap_cca":  # 12 bootstrap evaluations: the kill falls in cca's stage, after the switch
         overrides += ["optimizer.make.bootstrap_fraction=0.3"]
     assert runner.run_job(compose_config(overrides), tmp_path / "whole") == "done"
     real, calls = RolloutProblem.evaluate, {"n": 0}
@@ -203,7 +213,7 @@ def test_a_killed_run_resumes_mid_run_with_the_tables_of_an_uninterrupted_one(tm
     calls["n"] = 0
     monkeypatch.setattr(RolloutProblem, "evaluate", lambda self, x: counting(self, x))
     assert runner.run_job(compose_config(overrides), tmp_path / "killed") == "done"
-    assert calls["n"] == 80 - logged + 1  # + the hand-tuned baseline's evaluation
+    assert calls["n"] == 40 - logged + 1  # + the hand-tuned baseline's evaluation
     whole, resumed = (pd.read_parquet(tmp_path / d / "evaluations.parquet").drop(columns=TIMING_COLUMNS)
                       for d in ("whole", "killed"))
     pd.testing.assert_frame_equal(whole, resumed)

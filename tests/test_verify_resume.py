@@ -3,6 +3,8 @@ writes and the table rows it re-uses hold what the runner derives from the check
 values; anything else (a damaged or crafted checkpoint, an edited row) is ignored and the run
 starts afresh, so that its tables are those of an uninterrupted run and no folder is wedged."""
 
+import copy
+import functools
 import json
 import shutil
 from pathlib import Path
@@ -23,8 +25,14 @@ KILL_AT = 25  # the checkpoint every 10 evaluations holds 20 when the run is kil
 RECORD = 1  # the best re-evaluated for best.json (AnalyticBlackBox.record)
 
 
-def config():
+@functools.cache
+def composed():
     return compose_config(OVERRIDES)
+
+
+def config():
+    """The run's config, composed once (Hydra's composition is most of a resume's time)."""
+    return copy.deepcopy(composed())
 
 
 class Counting:
@@ -70,6 +78,7 @@ def resume(runs: Path, tmp_path: Path, monkeypatch, damage) -> int:
     folder = tmp_path / "killed"
     shutil.copytree(runs / "killed", folder)
     damage(folder)
+    monkeypatch.setattr("wbopt.run.plots.convergence_plot", lambda *a, **k: None)  # no figure is checked here
     monkeypatch.setattr(runner, "CHECKPOINT_EVERY", 10)
     monkeypatch.setattr(runner, "CHECKPOINT_SECONDS", 0.0)
     counting = Counting(monkeypatch)

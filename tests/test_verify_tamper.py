@@ -40,9 +40,12 @@ RUNS = {  # folder below the fixture's root: overrides (each a few evaluations)
 @pytest.fixture(scope="module")
 def runs(tmp_path_factory) -> Path:
     root = tmp_path_factory.mktemp("runs")
-    for name, overrides in RUNS.items():
-        controller = "uf" if name.startswith("jaco") else None
-        assert run_job(compose_config(overrides), root / name, controller=controller) == "done"
+    with pytest.MonkeyPatch.context() as mp:
+        for plot in ("convergence_plot", "rollout_plot"):  # verify reads no figure
+            mp.setattr(f"wbopt.run.plots.{plot}", lambda *a, **k: None)
+        for name, overrides in RUNS.items():
+            controller = "uf" if name.startswith("jaco") else None
+            assert run_job(compose_config(overrides), root / name, controller=controller) == "done"
     return root
 
 
@@ -514,17 +517,56 @@ def test_untouched_folders_of_every_kind_verify(runs, tmp_path, capsys):
     assert (v["fitness_diff"] == 0).all()  # analytic runs re-evaluated too
 
 
+# The tampers that read the untouched folder beside theirs (the other seed's files)
+READS_THE_OTHER = {"evaluations of another run", "best of another run"}
+
+
+@pytest.fixture(scope="module")
+def tampered(runs, tmp_path_factory):
+    """Every tamper applied to its own copy of its folder, beside untouched copies of the
+    folders they were forged from, all verified by one verify (the folders are verified one by
+    one, nothing of one reaches another): its exit status, each folder's lines (the prefix
+    "verify: FOLDER: " removed), the lines naming no folder, and each tamper's folder and expected lines."""
+    import contextlib
+    import io
+
+    root = tmp_path_factory.mktemp("tampered") / "runs"
+    cases = {}
+    for i, (tamper, (name, other_name, edit)) in enumerate(TAMPERS.items()):
+        case = root / f"case{i:02d}"
+        shutil.copytree(runs / name, case / name)
+        if tamper in READS_THE_OTHER:
+            shutil.copytree(runs / other_name, case / other_name)
+        cases[tamper] = (case / name, edit(case / name))
+    untouched = [root / "untouched" / other for other in sorted({o for _, o, _ in TAMPERS.values()})]
+    for folder in untouched:
+        shutil.copytree(runs / folder.relative_to(root / "untouched"), folder)
+    err = io.StringIO()
+    with contextlib.redirect_stderr(err), contextlib.redirect_stdout(io.StringIO()):
+        code = verify_main([str(root)])
+    folders = [f for f, _ in cases.values()] + untouched + [root / f"case{i:02d}" / TAMPERS[t][1]
+                                                             for i, t in enumerate(TAMPERS) if t in READS_THE_OTHER]
+    said, stray = {f: [] for f in folders}, []
+    for line in err.getvalue().splitlines():
+        owner = [f for f in folders if line.startswith(f"verify: {f}: ")]
+        (said[owner[0]] if owner else stray).append(line.removeprefix(f"verify: {owner[0]}: ") if owner else line)
+    return code, said, stray, cases, untouched
+
+
+def test_tampered_folders_fail_verify_and_the_untouched_ones_beside_them_verify(tampered):
+    code, said, stray, cases, untouched = tampered
+    assert code == 1 and stray == []  # every line names its folder; nothing refused (exit 2)
+    others = untouched + [f for f in said if f not in {c for c, _ in cases.values()} and f not in untouched]
+    assert len(others) == len(untouched) + len(READS_THE_OTHER)
+    assert all(said[f] == [] for f in others), {f: said[f] for f in others if said[f]}
+
+
 @pytest.mark.parametrize("tamper", list(TAMPERS))
-def test_every_tamper_is_reported(runs, tmp_path, capsys, tamper):
-    name, other_name, edit = TAMPERS[tamper]
-    root = copy(runs, tmp_path, name, other_name)
-    folder, other = root / name, root / other_name
-    expected = edit(folder)
-    assert verify_main([str(root)]) == 1
-    lines = capsys.readouterr().err.splitlines()
-    assert not [ln for ln in lines if str(other) in ln]  # the untouched run verifies
-    got = [ln.removeprefix(f"verify: {folder}: ") for ln in lines]
-    assert len(got) == len(expected), lines
+def test_every_tamper_is_reported(tampered, tamper):
+    _, said, _, cases, _ = tampered
+    folder, expected = cases[tamper]
+    got = said[folder]
+    assert len(got) == len(expected), got
     for line, want in zip(got, expected):
         assert want.fullmatch(line) if isinstance(want, re.Pattern) else line == want, (line, want)
 
