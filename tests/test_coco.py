@@ -8,25 +8,32 @@ import numpy as np
 import pandas as pd
 import pytest
 
+from wbopt.run import coco
+
 ROOT = Path(__file__).resolve().parents[1]
 
 
-def test_coco_run_and_table(tmp_path):
-    run = subprocess.run([sys.executable, "-m", "wbopt.run.coco", "--methods", "cca,pycma_al", "--dimensions", "2",
-                          "--instances", "1", "--functions", "1-2", "--budget-multiplier", "100",
-                          "--out", str(tmp_path)], capture_output=True, text=True, timeout=300)
-    assert run.returncode == 0, run.stderr[-2000:]
+def test_coco_run_and_table(tmp_path, monkeypatch, capsys):
+    """Both commands in this process (test_unknown_method_is_one_line runs the module as a process)."""
+    assert coco.main(["--methods", "cca,pycma_al", "--dimensions", "2", "--instances", "1", "--functions", "1-2",
+                      "--budget-multiplier", "100", "--out", str(tmp_path)]) == 0
     for method in ("cca", "pycma_al"):
         assert list((tmp_path / "exdata" / f"wbopt-{method}").glob("data_f1/*DIM2.dat"))
-    res = subprocess.run([sys.executable, str(ROOT / "analysis" / "coco_table.py"), str(tmp_path), "--cocopp"],
-                         capture_output=True, text=True, timeout=300)
-    assert res.returncode == 0, res.stderr
+    monkeypatch.syspath_prepend(str(ROOT / "analysis"))
+    import cocopp
+    import coco_table
+
+    # cocopp's figures (an SVG and a PDF each, most of its time) are not what is checked: its pages are
+    monkeypatch.setattr(cocopp.genericsettings, "figure_file_formats", [])
+    capsys.readouterr()
+    assert coco_table.main([str(tmp_path), "--cocopp"]) == 0
+    printed = capsys.readouterr().out
     tab = pd.read_csv(tmp_path / "coco_table.csv")
     assert sorted(tab["method"]) == ["cca", "pycma_al"] and (tab["problems"] == 2).all()
     assert tab["reached@10d"].le(tab["reached@100d"]).all() and tab["reached@100d"].between(0, 1).all()
     # the f1 sphere-like problem: at least the coarsest target (10²) is reached by both
     assert (tab["reached@100d"] > 0).all()
-    assert (tmp_path / "coco_table.md").read_text() in res.stdout  # the printed table, kept beside the CSV
+    assert (tmp_path / "coco_table.md").read_text() in printed  # the printed table, kept beside the CSV
     # cocopp's report compares the two: one comparison folder whose figure page names both
     assert (tmp_path / "ppdata" / "index.html").is_file()
     (pages,) = [list(d.glob("ppfigs.html")) for d in (tmp_path / "ppdata").iterdir() if d.is_dir()]
@@ -34,18 +41,17 @@ def test_coco_run_and_table(tmp_path):
 
 
 def test_unknown_method_is_one_line(tmp_path):
+    """The module run as a process: its exit status and stderr."""
     res = subprocess.run([sys.executable, "-m", "wbopt.run.coco", "--methods", "nope", "--out", str(tmp_path)],
                          capture_output=True, text=True, timeout=60)
     assert res.returncode == 2 and res.stderr.startswith("wbopt.run.coco: error: --methods='nope'")
 
 
-def test_an_option_reaches_the_optimizer_and_names_the_data_folder(tmp_path):
-    run = subprocess.run([sys.executable, "-m", "wbopt.run.coco", "--methods", "cca_al", "--option", "al_ipop=true",
-                          "--option", "cca_fraction=0.1", "--name", "cca_al_ipop", "--dimensions", "2", "--instances", "1",
-                          "--functions", "1", "--budget-multiplier", "50", "--out", str(tmp_path)],
-                         capture_output=True, text=True, timeout=300)
-    assert run.returncode == 0, run.stderr[-2000:]
-    assert "'method': 'cca_al_ipop', 'problems': 1" in run.stdout
+def test_an_option_reaches_the_optimizer_and_names_the_data_folder(tmp_path, capsys):
+    assert coco.main(["--methods", "cca_al", "--option", "al_ipop=true", "--option", "cca_fraction=0.1",
+                      "--name", "cca_al_ipop", "--dimensions", "2", "--instances", "1", "--functions", "1",
+                      "--budget-multiplier", "50", "--out", str(tmp_path)]) == 0
+    assert "'method': 'cca_al_ipop', 'problems': 1" in capsys.readouterr().out
     assert list((tmp_path / "exdata" / "wbopt-cca_al_ipop").glob("data_f1/*DIM2.dat"))
 
 
@@ -58,11 +64,11 @@ def test_an_option_reaches_the_optimizer_and_names_the_data_folder(tmp_path):
     (["--methods", "cca_al", "--option", "cca_fraction=2", "--dimensions", "2", "--instances", "1", "--functions", "1"],
      "optimizer.make.cca_fraction=2: must be in (0, 1) (share of the budget)"),
 ])
-def test_a_bad_option_is_one_line(tmp_path, args, message):
-    res = subprocess.run([sys.executable, "-m", "wbopt.run.coco", *args, "--out", str(tmp_path)],
-                         capture_output=True, text=True, timeout=120)
-    assert res.returncode == 2 and res.stderr.strip().splitlines()[-1] == f"wbopt.run.coco: error: {message}"
-    assert "Traceback" not in res.stderr
+def test_a_bad_option_is_one_line(tmp_path, capsys, args, message):
+    assert coco.main([*args, "--out", str(tmp_path)]) == 2
+    err = capsys.readouterr().err
+    assert err.strip().splitlines()[-1] == f"wbopt.run.coco: error: {message}"
+    assert "Traceback" not in err
 
 
 def test_a_run_spends_coco_calls_not_evaluations_and_cca_skips_infeasible_objectives():

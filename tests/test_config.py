@@ -1,8 +1,6 @@
 """Every preset composes and instantiates; bad input stops with one line, before simulating."""
 
 import functools
-import subprocess
-import sys
 from pathlib import Path
 
 import pytest
@@ -10,7 +8,7 @@ import pytest
 import numpy as np
 from omegaconf import OmegaConf
 
-from tests.conftest import compose_config
+from tests.conftest import compose_config, run_wbopt
 from wbopt.errors import ConfigError
 from wbopt.optim import derive_seed
 from wbopt.run.build import build_experiment, make_optimizer, prepare, start_point
@@ -107,11 +105,6 @@ def test_every_controller_composes_with_the_lwr_table(controller):
     assert exp.problem.dimension == 10 and len(exp.problem.constraint_names) == 5  # links 1, 3, 5, 7 + rollout_diverged
 
 
-def wbopt(*args, cwd):
-    return subprocess.run([sys.executable, "-m", "wbopt.run.app", *args], cwd=cwd, capture_output=True,
-                          text=True, timeout=120)
-
-
 @pytest.mark.parametrize("override,message", [
     ("foo=1", "foo=1: unknown key"),
     ("+tasks.ee.bogus=3", "tasks.ee.bogus=3: unknown key"),
@@ -127,15 +120,17 @@ def wbopt(*args, cwd):
     ("sim.q0_deg=[0,0,0,0,0,0]", "sim.q0_deg=[0, 0, 0, 0, 0, 0]: j2s6s200_joint_2 at 0° is outside its limits [47, 313]°"),
     ("seed=-3", "seed=-3: must be an integer in [0, 4294967295]"),
 ])
-def test_bad_input_is_one_line_nonzero_exit(tmp_path, override, message):
-    out = wbopt(override, f"hydra.run.dir={tmp_path / 'run'}", cwd=tmp_path)
-    assert out.returncode == 2
-    lines = out.stderr.strip().splitlines()
-    assert len(lines) == 1 and lines[0].startswith(f"wbopt: error: {message}"), out.stderr
-    assert "Traceback" not in out.stderr + out.stdout
+def test_bad_input_is_one_line_nonzero_exit(monkeypatch, capsys, tmp_path, override, message):
+    """The command line run in this process (test_cli runs the console script itself)."""
+    code, out, err = run_wbopt(monkeypatch, capsys, tmp_path, override, f"hydra.run.dir={tmp_path / 'run'}")
+    assert code == 2
+    lines = err.strip().splitlines()
+    assert len(lines) == 1 and lines[0].startswith(f"wbopt: error: {message}"), err
+    assert "Traceback" not in err + out
     assert not (tmp_path / "run").exists()  # stopped before any run folder or simulation
 
 
-def test_bad_value_in_a_sweep_is_caught_before_the_sweep(tmp_path):
-    out = wbopt("-m", "seed=1,2", "tasks.ee.frame=hand", f"hydra.sweep.dir={tmp_path / 's'}", cwd=tmp_path)
-    assert out.returncode == 2 and "no such frame" in out.stderr
+def test_bad_value_in_a_sweep_is_caught_before_the_sweep(monkeypatch, capsys, tmp_path):
+    code, _, err = run_wbopt(monkeypatch, capsys, tmp_path, "-m", "seed=1,2", "tasks.ee.frame=hand",
+                             f"hydra.sweep.dir={tmp_path / 's'}")
+    assert code == 2 and "no such frame" in err

@@ -1,12 +1,19 @@
 """≥ 40 malformed inputs, each composed and checked as the command line would be: one
 line naming the key and the value, before anything is built or simulated."""
 
+import copy
+import functools
+
 import numpy as np
 import pytest
+from hydra._internal.config_loader_impl import ConfigLoaderImpl
+from hydra.core.override_parser.overrides_parser import OverridesParser
 
 from wbopt.errors import ConfigError
 from wbopt.optim import derive_seed
-from wbopt.run.precheck import parse_args, precheck
+from wbopt.run.build import prepare
+from wbopt.run.precheck import composition_message, job_configs, parse_args, precheck
+from wbopt.run.validate import validate_config
 
 CASES = [  # (override on experiment=jaco_wall, the start of the one-line error: key=value:)
     ('seed=-1', 'seed=-1:'),
@@ -76,14 +83,52 @@ CASES = [  # (override on experiment=jaco_wall, the start of the one-line error:
 ]
 
 
+@functools.cache
+def jaco_wall():
+    """`wbopt experiment=jaco_wall` composed once, by precheck's own job listing: the config a job receives."""
+    _, args = parse_args(["experiment=jaco_wall"])
+    ((_, cfg),) = job_configs(args)
+    return cfg
+
+
+def checked(override: str) -> str | None:
+    """precheck's verdict on `experiment=jaco_wall OVERRIDE`, without composing the preset again for each
+    value: Hydra applies a command line's value overrides to the composed config with this same step
+    (after the defaults are merged, in struct mode), then precheck validates and builds, and names
+    what went wrong in one line (the test below compares with precheck itself)."""
+    argv = ["experiment=jaco_wall", override]
+    cfg = copy.deepcopy(jaco_wall())
+    try:
+        ConfigLoaderImpl._apply_overrides_to_config(OverridesParser.create().parse_overrides([override]), cfg)
+        with np.errstate(all="ignore"):
+            validate_config(cfg)
+            prepare(cfg)
+    except Exception as exc:  # noqa: BLE001 - as precheck turns it into one line
+        return str(exc) if isinstance(exc, ConfigError) else composition_message(exc, argv)
+    return None
+
+
 @pytest.mark.parametrize("override,start", CASES, ids=[c[0] for c in CASES])
 def test_a_malformed_input_is_one_line_naming_key_and_value(override, start):
-    argv = ["experiment=jaco_wall", override]
-    _, args = parse_args(argv)
-    with np.errstate(all="ignore"):
-        error = precheck(args, argv)
+    error = checked(override)
     assert error is not None and "\n" not in error and "Traceback" not in error
     assert error.startswith(start), error
+
+
+# one of each way a value is refused: Hydra's override of a key that does not exist, an added key,
+# a scalar, a vector, a key the build checks, a scene object, a check point, the optimizer's own checks
+THROUGH_PRECHECK = ["sim.nonsense=1", "+nonsense=1", "seed=abc", "sim.q0_deg=[1,2]", "tasks.ee.frame=nope",
+                    "scene.wall.size=[1,2]", "constraints.wall.points=[nope]", "optimizer.restarts=0"]
+
+
+def test_the_shortcut_is_what_the_command_line_gets():
+    """The cases above skip composing the preset for each value: for a sample, the very line precheck
+    gives the full command line."""
+    for override in THROUGH_PRECHECK:
+        argv = ["experiment=jaco_wall", override]
+        _, args = parse_args(argv)
+        with np.errstate(all="ignore"):
+            assert precheck(args, argv) == checked(override), override
 
 
 def test_seeds_beyond_32_bits_are_refused_not_folded_onto_small_ones():
