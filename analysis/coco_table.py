@@ -1,6 +1,6 @@
 """Summary of bbob-constrained runs from COCO's data folders (the files cocoex.Observer wrote).
 
-    python analysis/coco_table.py OUT [--multiples 10,100,1000] [--cocopp]
+    python analysis/coco_table.py OUT [--multiples 10,100,1000] [--cocopp [--cocopp-no-figures]]
 
 For every method folder OUT/exdata/wbopt-METHOD and dimension: the fraction of
 (problem, target) pairs reached within B·dimension evaluations, f and g evaluations
@@ -90,12 +90,16 @@ def ecdf_plot(hits: pd.DataFrame, path: Path) -> None:
     save_figure(fig, path, dpi=100)
 
 
-def cocopp_report(root: Path) -> Path:
-    """COCO's post-processing (cocopp) of every wbopt-* folder below root/exdata → root/ppdata."""
+def cocopp_report(root: Path, figures: bool = True) -> Path:
+    """COCO's post-processing (cocopp) of every wbopt-* folder below root/exdata → root/ppdata; without
+    figures, its pages and tables only (the figures are most of its time)."""
     import matplotlib
 
     matplotlib.use("Agg")
     import cocopp
+
+    if not figures:
+        cocopp.genericsettings.figure_file_formats = []
 
     folders = [str(d) for d in sorted((root / "exdata").glob("wbopt-*"))]
     cocopp.main(["-o", str(root / "ppdata"), "--no-svg", *folders])
@@ -107,6 +111,7 @@ def main(argv=None) -> int:
     ap.add_argument("out", type=Path)
     ap.add_argument("--multiples", default="10,100,1000")
     ap.add_argument("--cocopp", action="store_true", help="also write cocopp's HTML report to OUT/ppdata")
+    ap.add_argument("--cocopp-no-figures", action="store_true", help="cocopp's pages and tables without its figures")
     args = ap.parse_args(argv)
     hits = hitting_times(args.out)
     if hits.empty:
@@ -121,7 +126,7 @@ def main(argv=None) -> int:
     print("\n".join(lines))
     ecdf_plot(hits, args.out / "coco_ecdf.png")
     if args.cocopp:
-        print(f"cocopp report: {cocopp_report(args.out)}")
+        print(f"cocopp report: {cocopp_report(args.out, figures=not args.cocopp_no_figures)}")
     return 0
 
 

@@ -14,12 +14,12 @@ BUDGETS = {"optuna_gp": 150, "scbo": 150, ("g06", "bocma"): 150}
 
 
 def analytic_budget(name: str, problem: str | None = None) -> int:
-    """Evaluations the tests give `name` on the analytic problem `problem` (tests/test_problem_matrix.py)."""
+    """Evaluations the tests give `name` on the analytic problem `problem` (tests/unit/test_problem_matrix.py)."""
     default = MODEL_BASED_BUDGET if REGISTRY[name].model_based else 3000
     return BUDGETS.get((problem, name), BUDGETS.get(name, default))
 
 
-# min ‖x‖² s.t. x_1 ≥ 1 from 2·1 (tests/test_optim.py): name → (dimension, evaluations, f − f* allowed).
+# min ‖x‖² s.t. x_1 ≥ 1 from 2·1 (tests/unit/test_optim.py): name → (dimension, evaluations, f − f* allowed).
 # 10-D, 3000 evaluations: the (1+1)-CMA-ES that only rejects infeasible candidates stalls on the active
 # constraint (the failure Arnold & Hansen's CCA was made for). Penalty methods rank slightly infeasible points
 # well, so their best *feasible* point lags; the adaptive penalty also penalizes g ∈ [−ε, 0].

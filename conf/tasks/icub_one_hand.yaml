@@ -3,7 +3,7 @@
 # elbows 45°, left shoulder pitch -20°, both shoulder rolls 30°), given in our joint order
 # (torso 3, left arm 7, right arm 7). Gains kp 20 (hands), 10 (elbows, posture) s⁻², kd = 2√kp: the
 # framework's 70/40/40 with kd 110/90/90 diverge at a 10 ms control step with or without 1 ms
-# physics sub-steps (the controller's sampling) and run stable at 2 ms (tests/test_gains_stability.py).
+# physics sub-steps (the controller's sampling) and run stable at 2 ms (tests/unit/test_gains_stability.py).
 r_hand:
   _target_: wbopt.tasks.FramePositionTask
   frame: r_hand

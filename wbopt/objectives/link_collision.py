@@ -515,7 +515,7 @@ def _urdf_geometry(model: pin.Model, urdf: Path) -> pin.GeometryModel:
             # pinocchio's loader returns a Collada file's raw coordinates, while the iCub's URDF
             # (written for ROS viewers) expects its Y_UP files turned Z_UP (+90° about x). Without
             # it the iCub's thighs point forward, 25 cm into the wall, at the standing posture
-            # (tests/test_link_collision.py checks that each limb's mesh spans its two joints).
+            # (tests/integration/test_link_collision.py checks that each limb's mesh spans its two joints).
             obj.placement = obj.placement * pin.SE3(pin.utils.rotate("x", np.pi / 2), np.zeros(3))
             geom.geometryObjects[i] = obj
     return geom

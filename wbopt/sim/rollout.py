@@ -69,7 +69,7 @@ class Rollout:
     1/dt Hz, zero-order hold); `integrator` integrates the dynamics over the step in
     `dt / physics_dt` sub-steps of `physics_dt` s (default: one sub-step, physics_dt = dt).
     Sub-stepping separates the plant's integration error from the controller's sampling
-    (tests/test_gains_stability.py: the iCub at the framework's gains diverges at a 10 ms
+    (tests/unit/test_gains_stability.py: the iCub at the framework's gains diverges at a 10 ms
     control step with or without 1 ms sub-steps, i.e. from the sampling). A non-finite state, a
     joint speed above `max_velocity` (rad/s) or an exception in the controller ends
     the rollout early with status 'diverged' or 'failed' and the reason; nothing is raised.

@@ -19,7 +19,7 @@ from wbopt.errors import ConfigError
 from wbopt.robots import RobotModel, find_installed_urdf, load_urdf_robot
 from wbopt.robots.dh_urdf import dh_to_urdf, main
 
-ROOT = Path(__file__).resolve().parents[1]
+ROOT = Path(__file__).resolve().parents[2]
 D = [0.31, 0.0, 0.40, 0.0, 0.39, 0.0, 0.078]
 ALPHA = [-np.pi / 2, np.pi / 2, -np.pi / 2, np.pi / 2, -np.pi / 2, np.pi / 2, 0.0]
 MASS = [2.7, 2.7, 2.7, 2.7, 1.7, 1.6, 0.3]

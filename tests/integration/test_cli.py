@@ -17,7 +17,7 @@ from tests.conftest import run_wbopt
 from wbopt.run.app import JOB_LOG_ENV, canonical_argv
 from wbopt.run.precheck import parse_args
 
-ROOT = Path(__file__).resolve().parents[1]
+ROOT = Path(__file__).resolve().parents[2]
 PANDA = ROOT / "examples" / "panda_wall"
 NO_VIDEO = "video=false"  # the robot runs' replay video is not what is tested here (and not in the folder names)
 

@@ -4,9 +4,7 @@ optimizer keeps a consistent result on such functions, refuses a NaN start, and 
 thread behind when the function raises. Fuzzed parameter vectors never break a rollout
 problem's bookkeeping."""
 
-import sys
 import threading
-from pathlib import Path
 
 import numpy as np
 import pytest
@@ -16,8 +14,7 @@ from wbopt.objectives import Evaluation
 from wbopt.optim import REGISTRY, minimize
 from wbopt.optim.base import sanitize
 
-sys.path.insert(0, str(Path(__file__).parent))
-from conftest import compose_config  # noqa: E402
+from tests.conftest import compose_config
 
 BOX = (-np.ones(3), np.ones(3))
 PATHOLOGICAL = {

@@ -64,7 +64,7 @@ def test_placo_balance_cross_checks_the_momentum_controller_standing_and_pushed(
     evenly between the soles. Under a 30 N forward push for 0.2 s the momentum controller
     recovers (CoM 3.2 cm forward and back); placo's QP, with no minimum normal force and no
     angular-momentum task, unloads the right sole and falls (measured: lost contact at 0.89 s)."""
-    from tests.test_momentum_balance import CFG, FEET, balance, standing
+    from tests.unit.test_momentum_balance import CFG, FEET, balance, standing
     from wbopt.controllers import MomentumBalance, PlacoBalance
     from wbopt.robots import load_floating_urdf_robot
     from wbopt.sim.balance_rollout import Push

@@ -13,7 +13,7 @@ from wbopt.robots import load_floating_urdf_robot
 from wbopt.robots.urdf_prep import simulation_urdf
 from wbopt.sim.mujoco_plant import MujocoPlant
 
-ROOT_DIR = Path(__file__).resolve().parents[1]
+ROOT_DIR = Path(__file__).resolve().parents[2]
 CFG = yaml.safe_load((ROOT_DIR / "conf" / "robot" / "icub_floating.yaml").read_text())
 
 

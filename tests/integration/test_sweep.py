@@ -14,7 +14,7 @@ from tests.conftest import run_wbopt
 from wbopt.run.tables import EVALUATION_COLUMNS
 from wbopt.run.tables import TIMING_COLUMNS
 
-ROOT = Path(__file__).resolve().parents[1]
+ROOT = Path(__file__).resolve().parents[2]
 sys.path.insert(0, str(ROOT / "analysis"))
 # CI runs a small budget; set WBOPT_E2E_BUDGET / WBOPT_E2E_DURATION for a longer run.
 BUDGET = int(os.environ.get("WBOPT_E2E_BUDGET", "8"))

@@ -1,4 +1,4 @@
-"""Launchers: joblib (tests/test_cli.py), submitit's local launcher as a stand-in for
+"""Launchers: joblib (tests/integration/test_cli.py), submitit's local launcher as a stand-in for
 SLURM, and the SLURM example config, which composes and validates without a cluster."""
 
 import json
@@ -9,7 +9,7 @@ import pytest
 from tests.conftest import run_wbopt
 from wbopt.run.precheck import parse_args, precheck
 
-ROOT = Path(__file__).resolve().parents[1]
+ROOT = Path(__file__).resolve().parents[2]
 
 
 def test_a_sweep_through_submitit_local_runs_every_job(tmp_path, monkeypatch, capsys):

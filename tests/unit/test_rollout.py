@@ -3,7 +3,7 @@
 import numpy as np
 import pytest
 
-from tests.test_tasks import make_tasks
+from tests.unit.test_tasks import make_tasks
 from wbopt.controllers import RegularizedUF
 from wbopt.errors import ConfigError
 from wbopt.sim import Rollout, WatchPoint

@@ -6,7 +6,7 @@ must stand, in the same order, on the page that explains them (docs/running.md),
 Each docs page runs its commands in order in one scratch folder, so that an analysis command reads
 the runs made before it. Each `wbopt` command keeps its experiments, optimizers, controllers and
 sweep folders but gets a budget of 4 rollouts of 0.2 s, at most 2 seeds per range or list and 2
-optuna trials, the COCO runner one instance in dimension 2 at budget 2·n, the census 2 samples,
+optuna trials, the COCO runner one instance in dimension 2 at budget 2·n (cocopp without its figures), the census 2 samples,
 the GHC's rest poses 5 starts.
 """
 
@@ -20,7 +20,7 @@ from pathlib import Path
 
 import pytest
 
-ROOT = Path(__file__).resolve().parents[1]
+ROOT = Path(__file__).resolve().parents[2]
 TINY = ["budget=4", "sim.duration=0.2"]
 PAGES = sorted(p.relative_to(ROOT).as_posix() for p in (ROOT / "docs").rglob("*.md"))
 
@@ -75,6 +75,8 @@ def tiny(argv: list[str]) -> list[str]:
             args = [("2" if i and args[i - 1] == "--samples" else a) for i, a in enumerate(args)] + ["sim.duration=0.2"]
         elif args[0].startswith("analysis/"):
             args = [str(ROOT / args[0]), *args[1:]]
+            if args[0].endswith("coco_table.py") and "--cocopp" in args:  # its pages, not its figures
+                args.append("--cocopp-no-figures")
             if args[0].endswith("ghc_equilibria.py"):  # 5 starts at p* and at one goal 2 cm away
                 args += ["--starts", "5", "--goals", "1"]
         return [sys.executable, *args]

@@ -18,7 +18,7 @@ from wbopt.run.config_size import MAX_FILE_BYTES, MAX_NODES, load_config_file
 from wbopt.run.precheck import parse_args, precheck
 from wbopt.run.runner import run_job
 
-ROOT = Path(__file__).resolve().parents[1]
+ROOT = Path(__file__).resolve().parents[2]
 
 
 def check(*argv) -> str | None:

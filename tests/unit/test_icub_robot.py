@@ -17,7 +17,7 @@ from wbopt.errors import ConfigError
 from wbopt.robots import RobotModel, load_reduced_urdf_robot
 from wbopt.robots.robot_model import build_urdf_model
 
-ROOT = Path(__file__).resolve().parents[1]
+ROOT = Path(__file__).resolve().parents[2]
 URDF = "icub_description/robots/icub.urdf"
 ARM = ["shoulder_pitch", "shoulder_roll", "shoulder_yaw", "elbow", "wrist_prosup", "wrist_pitch", "wrist_yaw"]
 JOINTS = ["torso_pitch", "torso_roll", "torso_yaw"] + [f"l_{j}" for j in ARM] + [f"r_{j}" for j in ARM]

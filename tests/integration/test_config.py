@@ -14,7 +14,7 @@ from wbopt.optim import derive_seed
 from wbopt.run.build import build_experiment, make_optimizer, prepare, start_point
 from wbopt.run.validate import validate_config
 
-CONF = Path(__file__).resolve().parents[1] / "conf"
+CONF = Path(__file__).resolve().parents[2] / "conf"
 EXPERIMENTS = sorted(p.stem for p in (CONF / "experiment").glob("*.yaml"))
 OPTIMIZERS = sorted(p.stem for p in (CONF / "optimizer").glob("*.yaml"))
 

@@ -19,7 +19,7 @@ from wbopt.objectives import JointVelocityLimits, ReachingFitness
 from wbopt.run.build import prepare
 from wbopt.sim.rollout import Trajectory
 
-ROOT = Path(__file__).resolve().parents[1]
+ROOT = Path(__file__).resolve().parents[2]
 BUDGET = int(os.environ.get("WBOPT_E2E_BUDGET", "4"))
 DURATION = float(os.environ.get("WBOPT_E2E_DURATION", "0.5"))
 

@@ -19,7 +19,7 @@ from wbopt.run.build import build_experiment, prepare, start_point
 from wbopt.run.verify import GeometryChecks
 from wbopt.sim.rollout import Trajectory
 
-ROOT = Path(__file__).resolve().parents[1]
+ROOT = Path(__file__).resolve().parents[2]
 PANDA = ROOT / "examples" / "panda_wall"
 PANDA_PATH = [f"hydra.searchpath=[file://{PANDA}]"]
 # Short rollouts keep the file fast; the iCub's goal constraints are dropped (a few seconds do not

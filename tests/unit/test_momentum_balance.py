@@ -12,7 +12,7 @@ from wbopt.errors import ConfigError
 from wbopt.robots import load_floating_urdf_robot
 from wbopt.sim.mujoco_plant import MujocoPlant
 
-CFG = yaml.safe_load((Path(__file__).resolve().parents[1] / "conf" / "robot" / "icub_floating.yaml").read_text())
+CFG = yaml.safe_load((Path(__file__).resolve().parents[2] / "conf" / "robot" / "icub_floating.yaml").read_text())
 # Thesis Table 4.1, standing q_st (deg): torso (-10, 0, 0), arms (-20, 30, 0, 45), legs (25.5, 0, 0, -18.5, -5.5, 0)
 STANDING = dict(torso_pitch=-10, l_shoulder_pitch=-20, l_shoulder_roll=30, l_elbow=45, r_shoulder_pitch=-20,
                 r_shoulder_roll=30, r_elbow=45, l_hip_pitch=25.5, l_knee=-18.5, l_ankle_pitch=-5.5,

@@ -6,7 +6,7 @@ import pytest
 from scipy.optimize import minimize
 
 from tests.conftest import random_state
-from tests.test_tasks import make_tasks
+from tests.unit.test_tasks import make_tasks
 from wbopt.controllers import RegularizedUF, uf_task_torque
 from wbopt.errors import ConfigError
 from wbopt.tasks import update_kinematics

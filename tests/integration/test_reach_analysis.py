@@ -12,7 +12,7 @@ import pandas as pd
 import pytest
 import yaml
 
-ROOT = Path(__file__).resolve().parents[1]
+ROOT = Path(__file__).resolve().parents[2]
 sys.path.insert(0, str(ROOT / "analysis"))
 JOINTS = ["j1", "j2"]
 WALL = {"_target_": "wbopt.sim.Box", "center": [0.5, 0.1, 0.7], "size": [0.02, 0.3, 0.5]}

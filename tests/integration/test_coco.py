@@ -10,7 +10,7 @@ import pytest
 
 from wbopt.run import coco
 
-ROOT = Path(__file__).resolve().parents[1]
+ROOT = Path(__file__).resolve().parents[2]
 
 
 def test_coco_run_and_table(tmp_path, monkeypatch, capsys):
@@ -24,9 +24,9 @@ def test_coco_run_and_table(tmp_path, monkeypatch, capsys):
     import coco_table
 
     # cocopp's figures (an SVG and a PDF each, most of its time) are not what is checked: its pages are
-    monkeypatch.setattr(cocopp.genericsettings, "figure_file_formats", [])
+    monkeypatch.setattr(cocopp.genericsettings, "figure_file_formats", cocopp.genericsettings.figure_file_formats)
     capsys.readouterr()
-    assert coco_table.main([str(tmp_path), "--cocopp"]) == 0
+    assert coco_table.main([str(tmp_path), "--cocopp", "--cocopp-no-figures"]) == 0
     printed = capsys.readouterr().out
     tab = pd.read_csv(tmp_path / "coco_table.csv")
     assert sorted(tab["method"]) == ["cca", "pycma_al"] and (tab["problems"] == 2).all()

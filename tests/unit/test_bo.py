@@ -351,7 +351,7 @@ def test_study_382_reports_targets_infeasible_share_and_method_time(monkeypatch,
     code, _, err = run_wbopt(monkeypatch, capsys, tmp_path, "-m", "experiment=hb", "optimizer=cobyqa,cbo", "seed=1",
                              "budget=20", f"hydra.sweep.dir={sweep}")
     assert code == 0, err[-2000:]
-    monkeypatch.syspath_prepend(str(Path(__file__).resolve().parents[1] / "analysis"))
+    monkeypatch.syspath_prepend(str(Path(__file__).resolve().parents[2] / "analysis"))
     assert importlib.import_module("study_382").main([str(sweep), "--out", str(tmp_path)]) == 0
     s = pd.read_csv(tmp_path / "study_382.csv").set_index("method")
     # COBYQA from hb's start is within 1e-2·|f*| after 15 evaluations (measured, 10 seeds: always 15)

@@ -230,7 +230,7 @@ def test_every_optimizer_yaml_is_its_registered_class_and_back():
 
     import yaml
 
-    conf = Path(__file__).resolve().parents[1] / "conf" / "optimizer"
+    conf = Path(__file__).resolve().parents[2] / "conf" / "optimizer"
     names, presets = {}, {}
     for path in conf.glob("*.yaml"):
         node = yaml.safe_load(path.read_text())
@@ -312,7 +312,7 @@ def test_a_named_variant_is_its_class_with_the_defaults_its_yaml_sets():
     variants = {n: e for n, e in REGISTRY.items() if e.defaults}
     assert set(variants) == {"cca_al_sqp"}
     for name, entry in variants.items():
-        node = OmegaConf.load(Path(__file__).resolve().parents[1] / "conf" / "optimizer" / f"{name}.yaml")
+        node = OmegaConf.load(Path(__file__).resolve().parents[2] / "conf" / "optimizer" / f"{name}.yaml")
         assert node.make._target_ == f"wbopt.optim.{entry.cls.__name__}"
         assert all(node.make[k] == v for k, v in entry.defaults), name
     opt = REGISTRY["cca_al_sqp"].make(3, np.zeros(3), 0.1, (-np.ones(3), np.ones(3)), 1, 100)

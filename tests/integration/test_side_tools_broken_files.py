@@ -16,7 +16,7 @@ import pandas as pd
 import pytest
 import yaml
 
-ROOT = Path(__file__).resolve().parents[1]
+ROOT = Path(__file__).resolve().parents[2]
 sys.path.insert(0, str(ROOT / "analysis"))
 
 TINY_RENDER = ["--fps", "5", "--width", "16", "--height", "16", "--frames", "2"]
