@@ -55,3 +55,10 @@ def test_the_durations_section_is_generated_from_a_junit_file(tmp_path):
     assert "old" not in text and text.endswith("<!-- durations:end -->\ntail\n")
     assert "3 tests (1 skipped, 0 failed, 0 errors) in **1.5 min** wall; 1.0 min of test time" in text
     assert "| 50.5 | `tests/test_a.py::test_x` |" in text and "| 60.5 | `test_a` |" in text
+
+
+def test_the_code_passes_ruff():
+    """ruff's checks as configured in pyproject.toml (pyflakes, bugbear, pycodestyle's errors)."""
+    out = subprocess.run([sys.executable, "-m", "ruff", "check", "--output-format", "concise", str(ROOT)],
+                         capture_output=True, text=True, timeout=300, cwd=ROOT)
+    assert out.returncode == 0, out.stdout[-3000:]

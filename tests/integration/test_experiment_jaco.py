@@ -1,7 +1,6 @@
 """The jaco_wall scene keeps the thesis' difficulty, and the hand-tuned profile is a sensible one."""
 
 import numpy as np
-import pinocchio as pin
 import pytest
 
 from tests.conftest import compose_config

@@ -3,8 +3,6 @@ wbopt's building blocks, or that the user has not allowed outside any config, is
 one line before anything is imported, and no run writes outside its own folder. Each attack
 below tries to create a file `pwned*` (or print from an import); none may succeed."""
 
-import json
-import shutil
 import sys
 from pathlib import Path
 

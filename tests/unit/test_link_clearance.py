@@ -6,13 +6,11 @@ import numpy as np
 import pinocchio as pin
 import pytest
 
-from tests.conftest import compose_config
 from wbopt.errors import ConfigError
 from wbopt.objectives import LinkClearance, LinkCollisionCheck
 from wbopt.objectives.link_clearance import LINK_CLEARANCE
 from wbopt.objectives.link_collision import TOLERANCE, _segment_box_distance
 from wbopt.robots import load_urdf_robot
-from wbopt.run.build import build_experiment
 from wbopt.sim import Box
 from wbopt.sim.rollout import Trajectory
 
